@@ -1,0 +1,46 @@
+# WETAGG: LAMMPS plugin package for wet agglomerates in granular shear flows.
+#
+#   cmake -S . -B build -DLAMMPS_SOURCE_DIR=/path/to/lammps [-DLAMMPS_BINARY_DIR=/path/to/lammps/build]
+#   cmake --build build
+#
+# LAMMPS_SOURCE_DIR: the LAMMPS source tree the plugin will be loaded into (its top or its
+# src/ folder). LAMMPS_BINARY_DIR (optional): that LAMMPS's CMake build folder, from whose
+# cache MPI, integer sizes and exceptions are taken so the plugin matches it exactly.
+cmake_minimum_required(VERSION 3.16)
+project(wetagg VERSION 0.1.0 LANGUAGES CXX)
+
+if(CMAKE_SOURCE_DIR STREQUAL CMAKE_BINARY_DIR)
+  message(FATAL_ERROR "In-source builds are not allowed: use cmake -S . -B build")
+endif()
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_SOURCE_DIR}/cmake)
+
+include(LAMMPSTree)        # LAMMPS_HEADER_DIR, WETAGG_LAMMPS_VERSION, target lammps_headers
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+
+# physics without LAMMPS types, unit-tested alone
+add_library(wetagg_core STATIC
+  src/core/hard_collision.cpp
+  src/core/restitution_table.cpp)
+target_include_directories(wetagg_core PUBLIC ${CMAKE_SOURCE_DIR}/src)
+target_link_libraries(wetagg_core PUBLIC Eigen3::Eigen)
+target_compile_options(wetagg_core PRIVATE -Wall -Wextra)
+
+# the plugin: one loader registering every style
+add_library(wetaggplugin MODULE
+  src/wetaggplugin.cpp
+  src/pair_hard_overlap.cpp
+  src/fix_hard_overlap_stats.cpp)
+target_link_libraries(wetaggplugin PRIVATE wetagg_core lammps_headers)
+target_compile_options(wetaggplugin PRIVATE -Wall)
+set_target_properties(wetaggplugin PROPERTIES PREFIX "" SUFFIX ".so")
+
+include(CTest)
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,277 @@
+/* ----------------------------------------------------------------------
+   WETAGG: pair_style hard/overlap.
+
+   After the ballistic drift of a step every overlapping, approaching pair receives
+   the binary normal impulse (src/core/hard_collision.h). Multiple contacts are
+   resolved simultaneously: all impulses of a step are computed from the velocities
+   the particles had during the drift and then added up, so the outcome does not
+   depend on the order of the neighbor list, on newton or on the number of ranks.
+   A pair still approaching afterwards is met again in the next step.
+------------------------------------------------------------------------- */
+
+#include "pair_hard_overlap.h"
+
+#include "atom.h"
+#include "comm.h"
+#include "core/hard_collision.h"
+#include "core/restitution_table.h"
+#include "domain.h"
+#include "error.h"
+#include "force.h"
+#include "memory.h"
+#include "neigh_list.h"
+#include "update.h"
+#include "utils.h"
+#include "wetagg_compat.h"
+
+#include <cstring>
+#include <stdexcept>
+
+using namespace LAMMPS_NS;
+
+enum { NCOLL = 0, NFRESH, OVERLAP_SUM, NEXTRA };
+
+PairHardOverlap::PairHardOverlap(LAMMPS *lmp) : Pair(lmp), restitution(nullptr)
+{
+  single_enable = 0;
+  restartinfo = 1;
+  no_virial_fdotr_compute = 1;    // virial is tallied pair by pair from the impulses
+  nextra = NEXTRA;                // compute pair: collisions, fresh contacts, overlap sum
+  pvector = new double[nextra];
+  for (int k = 0; k < nextra; ++k) pvector[k] = 0.0;
+}
+
+PairHardOverlap::~PairHardOverlap()
+{
+  delete[] pvector;
+  if (allocated) {
+    memory->destroy(setflag);
+    memory->destroy(cutsq);
+    memory->destroy(restitution);
+  }
+}
+
+void PairHardOverlap::allocate()
+{
+  allocated = 1;
+  const int n = atom->ntypes + 1;
+  memory->create(setflag, n, n, "pair:setflag");
+  memory->create(cutsq, n, n, "pair:cutsq");
+  memory->create(restitution, n, n, "pair:restitution");
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      setflag[i][j] = 0;
+      restitution[i][j] = 0.0;
+    }
+}
+
+void PairHardOverlap::settings(int narg, char **arg)
+{
+  if (narg != 0)
+    error->all(FLERR, "Pair style hard/overlap takes no arguments, got {} (first: '{}')", narg,
+               arg[0]);
+}
+
+void PairHardOverlap::set_coeff(int ilo, int ihi, int jlo, int jhi, double e)
+{
+  int count = 0;
+  for (int i = ilo; i <= ihi; ++i)
+    for (int j = MAX(jlo, i); j <= jhi; ++j) {
+      restitution[i][j] = restitution[j][i] = e;
+      setflag[i][j] = 1;
+      ++count;
+    }
+  if (count == 0) error->all(FLERR, "Pair coeff for hard/overlap selects no type pair");
+}
+
+void PairHardOverlap::coeff(int narg, char **arg)
+{
+  if (!allocated) allocate();
+  const bool from_file = narg >= 3 && strcmp(arg[0], "*") == 0 && strcmp(arg[1], "*") == 0 &&
+      !utils::is_double(arg[2]);
+  if (from_file) {
+    coeff_from_file(narg, arg);
+    return;
+  }
+  if (narg != 3)
+    error->all(FLERR, "Pair coeff hard/overlap expects 'I J e' or '* * FILE names...', got {} arguments",
+               narg);
+  int ilo, ihi, jlo, jhi;
+  utils::bounds(FLERR, arg[0], 1, atom->ntypes, ilo, ihi, error);
+  utils::bounds(FLERR, arg[1], 1, atom->ntypes, jlo, jhi, error);
+  const double e = utils::numeric(FLERR, arg[2], false, lmp);
+  if (!(e >= 0.0 && e <= 1.0))
+    error->all(FLERR, "Pair coeff hard/overlap: restitution {} is outside [0,1]", arg[2]);
+  set_coeff(ilo, ihi, jlo, jhi, e);
+}
+
+// Reads the file on rank 0 (through LAMMPS's potential search path) and shares it.
+std::string PairHardOverlap::read_potential_text(const std::string &file)
+{
+  std::string text;
+  int len = 0;
+  if (comm->me == 0) {
+    FILE *fp = utils::open_potential(file, lmp, nullptr);
+    if (!fp) error->one(FLERR, "Cannot open hard/overlap restitution file {}", file);
+    char buf[4096];
+    size_t got;
+    while ((got = fread(buf, 1, sizeof(buf), fp)) > 0) text.append(buf, got);
+    fclose(fp);
+    len = static_cast<int>(text.size());
+  }
+  MPI_Bcast(&len, 1, MPI_INT, 0, world);
+  text.resize(len);
+  MPI_Bcast(&text[0], len, MPI_CHAR, 0, world);
+  return text;
+}
+
+void PairHardOverlap::coeff_from_file(int narg, char **arg)
+{
+  const int ntypes = atom->ntypes;
+  if (narg != 3 + ntypes)
+    error->all(FLERR, "Pair coeff hard/overlap with file {} needs one material name per atom type "
+               "({}), got {}", arg[2], ntypes, narg - 3);
+  wetagg::RestitutionTable table;
+  try {
+    table = wetagg::RestitutionTable::parse(read_potential_text(arg[2]));
+  } catch (const std::exception &err) {
+    error->all(FLERR, "Pair coeff hard/overlap: file {}: {}", arg[2], err.what());
+  }
+  for (int i = 1; i <= ntypes; ++i)
+    for (int j = i; j <= ntypes; ++j) {
+      const char *a = arg[2 + i], *b = arg[2 + j];
+      if (!table.has(a, b))
+        error->all(FLERR, "Pair coeff hard/overlap: file {} has no restitution for materials "
+                   "'{}' and '{}' (types {} {})", arg[2], a, b, i, j);
+      set_coeff(i, i, j, j, table.get(a, b));
+    }
+}
+
+void PairHardOverlap::init_style()
+{
+  if (!atom->radius_flag || !atom->rmass_flag)
+    error->all(FLERR, "Pair style hard/overlap requires per-atom diameter and mass "
+               "(atom_style sphere); atom style {} has none", atom->atom_style);
+  if (!comm->ghost_velocity)
+    error->all(FLERR, "Pair style hard/overlap requires ghost atoms to carry velocities: "
+               "use 'comm_modify vel yes'");
+  wetagg::compat::request_size_newtoff_list(neighbor, this, instance_me);
+
+  // the cutoff of each type pair is the largest contact distance present
+  const int ntypes = atom->ntypes;
+  std::vector<double> local(ntypes + 1, 0.0);
+  for (int i = 0; i < atom->nlocal; ++i)
+    local[atom->type[i]] = MAX(local[atom->type[i]], atom->radius[i]);
+  maxrad.assign(ntypes + 1, 0.0);
+  MPI_Allreduce(local.data(), maxrad.data(), ntypes + 1, MPI_DOUBLE, MPI_MAX, world);
+}
+
+double PairHardOverlap::init_one(int i, int j)
+{
+  if (!setflag[i][j])
+    error->all(FLERR, "Pair hard/overlap: restitution for atom types {} and {} is not set "
+               "(there is no mixing rule)", i, j);
+  restitution[j][i] = restitution[i][j];
+  return maxrad[i] + maxrad[j];
+}
+
+void PairHardOverlap::compute(int eflag, int vflag)
+{
+  ev_init(eflag, vflag);
+
+  double **x = atom->x;
+  double **v = atom->v;
+  const double *radius = atom->radius;
+  const double *rmass = atom->rmass;
+  const int *type = atom->type;
+  const int nlocal = atom->nlocal;
+  const double dt = update->dt;
+
+  dv.assign(3 * static_cast<size_t>(nlocal), 0.0);
+  last_step = wetagg::OverlapStats();
+
+  const int inum = list->inum;
+  const int *ilist = list->ilist;
+  const int *numneigh = list->numneigh;
+  int **firstneigh = list->firstneigh;
+
+  wetagg::PairContact c;
+  for (int ii = 0; ii < inum; ++ii) {
+    const int i = ilist[ii];
+    const int *jlist = firstneigh[i];
+    for (int jj = 0; jj < numneigh[i]; ++jj) {
+      const int j = jlist[jj] & NEIGHMASK;
+      c.contact = radius[i] + radius[j];
+      for (int k = 0; k < 3; ++k) {
+        c.delta[k] = x[i][k] - x[j][k];
+        c.dv[k] = v[i][k] - v[j][k];
+      }
+      c.rsq = c.delta[0] * c.delta[0] + c.delta[1] * c.delta[1] + c.delta[2] * c.delta[2];
+      if (c.rsq >= c.contact * c.contact) continue;
+
+      const wetagg::CollisionOutcome out =
+          wetagg::hard_collision(c, rmass[i], rmass[j], restitution[type[i]][type[j]]);
+      if (!out.collides) continue;
+
+      const bool owned_j = j < nlocal;
+      for (int k = 0; k < 3; ++k) {
+        dv[3 * i + k] += out.impulse_i[k] / rmass[i];
+        if (owned_j) dv[3 * j + k] -= out.impulse_i[k] / rmass[j];
+      }
+      // a pair with a ghost is seen on two ranks: each counts one half of it
+      const bool fresh = wetagg::fresh_contact(c, dt);
+      if (owned_j) {
+        last_step.add_collision(fresh, out.overlap);
+      } else {
+        wetagg::OverlapStats half;
+        half.add_collision(fresh, out.overlap);
+        half.collisions *= 0.5;
+        half.fresh *= 0.5;
+        half.overlap_sum *= 0.5;
+        last_step.merge(half);
+      }
+      // collisional stress: the impulse spread over the step acts as force J/dt
+      if (evflag) ev_tally(i, j, nlocal, 0, 0.0, 0.0, out.scale / dt, c.delta[0], c.delta[1], c.delta[2]);
+    }
+  }
+
+  for (int i = 0; i < nlocal; ++i)
+    for (int k = 0; k < 3; ++k) v[i][k] += dv[3 * i + k];
+
+  pvector[NCOLL] = last_step.collisions;
+  pvector[NFRESH] = last_step.fresh;
+  pvector[OVERLAP_SUM] = last_step.overlap_sum;
+}
+
+void PairHardOverlap::write_restart(FILE *fp)
+{
+  for (int i = 1; i <= atom->ntypes; ++i)
+    for (int j = i; j <= atom->ntypes; ++j) {
+      fwrite(&setflag[i][j], sizeof(int), 1, fp);
+      if (setflag[i][j]) fwrite(&restitution[i][j], sizeof(double), 1, fp);
+    }
+}
+
+void PairHardOverlap::read_restart(FILE *fp)
+{
+  allocate();
+  const int me = comm->me;
+  for (int i = 1; i <= atom->ntypes; ++i)
+    for (int j = i; j <= atom->ntypes; ++j) {
+      if (me == 0) utils::sfread(FLERR, &setflag[i][j], sizeof(int), 1, fp, nullptr, error);
+      MPI_Bcast(&setflag[i][j], 1, MPI_INT, 0, world);
+      if (!setflag[i][j]) continue;
+      if (me == 0) utils::sfread(FLERR, &restitution[i][j], sizeof(double), 1, fp, nullptr, error);
+      MPI_Bcast(&restitution[i][j], 1, MPI_DOUBLE, 0, world);
+      restitution[j][i] = restitution[i][j];
+    }
+}
+
+void *PairHardOverlap::extract(const char *name, int &dim)
+{
+  if (strcmp(name, "e") == 0) {
+    dim = 2;
+    return (void *) restitution;
+  }
+  return nullptr;
+}

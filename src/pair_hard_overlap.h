@@ -1,0 +1,55 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   WETAGG: pair_style hard/overlap, the hard-particle overlap collision rule of
+   Hopkins & Louge (1990). See doc/pair_hard_overlap.rst.
+------------------------------------------------------------------------- */
+
+#ifdef PAIR_CLASS
+// clang-format off
+PairStyle(hard/overlap,PairHardOverlap);
+// clang-format on
+#else
+
+#ifndef LMP_PAIR_HARD_OVERLAP_H
+#define LMP_PAIR_HARD_OVERLAP_H
+
+#include "core/overlap_stats.h"
+#include "pair.h"
+
+#include <string>
+#include <vector>
+
+namespace LAMMPS_NS {
+
+class PairHardOverlap : public Pair {
+ public:
+  PairHardOverlap(class LAMMPS *);
+  ~PairHardOverlap() override;
+
+  void compute(int, int) override;
+  void settings(int, char **) override;
+  void coeff(int, char **) override;
+  void init_style() override;
+  double init_one(int, int) override;
+  void write_restart(FILE *) override;
+  void read_restart(FILE *) override;
+  void *extract(const char *, int &) override;
+
+  // statistics of the last step on this rank (pairs with a ghost count one half)
+  const wetagg::OverlapStats &step_stats() const { return last_step; }
+
+ protected:
+  double **restitution;             // e[I][J]
+  std::vector<double> maxrad;       // largest radius of each type, for the cutoffs
+  std::vector<double> dv;           // velocity increments of owned atoms in a step
+  wetagg::OverlapStats last_step;
+
+  void allocate();
+  void set_coeff(int ilo, int ihi, int jlo, int jhi, double e);
+  void coeff_from_file(int narg, char **arg);
+  std::string read_potential_text(const std::string &file);
+};
+
+}    // namespace LAMMPS_NS
+
+#endif
+#endif

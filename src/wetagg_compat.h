@@ -1,0 +1,54 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   WETAGG: the one place for differences between LAMMPS versions.
+
+   WETAGG_LAMMPS_VERSION is the numeric date (YYYYMMDD) of the LAMMPS tree the plugin
+   is compiled against; CMake parses it from that tree's version.h. The API breaks that
+   matter to us came with the 24 Mar 2022 feature release.
+------------------------------------------------------------------------- */
+
+#ifndef WETAGG_COMPAT_H
+#define WETAGG_COMPAT_H
+
+#include "comm.h"
+#include "neigh_request.h"
+#include "neighbor.h"
+#include "pair.h"
+
+#ifndef WETAGG_LAMMPS_VERSION
+#error "WETAGG_LAMMPS_VERSION must be defined by the build system"
+#endif
+
+#define WETAGG_NEW_NEIGHBOR_API (WETAGG_LAMMPS_VERSION >= 20220324)
+
+namespace wetagg {
+namespace compat {
+
+  // Half neighbor list whose cutoff follows the particle radii (like the granular
+  // styles), with newton off whatever the global setting: pairs with a ghost appear
+  // on both ranks, so every rank updates its owned atoms and no impulse is lost.
+  inline void request_size_newtoff_list(LAMMPS_NS::Neighbor *neighbor, LAMMPS_NS::Pair *pair,
+                                        int instance_me)
+  {
+#if WETAGG_NEW_NEIGHBOR_API
+    (void) instance_me;
+    neighbor->add_request(pair, LAMMPS_NS::NeighConst::REQ_SIZE | LAMMPS_NS::NeighConst::REQ_NEWTON_OFF);
+#else
+    int irequest = neighbor->request(pair, instance_me);
+    neighbor->requests[irequest]->size = 1;
+    neighbor->requests[irequest]->newton = 2;
+#endif
+  }
+
+  template <class Style> inline void forward_comm(LAMMPS_NS::Comm *comm, Style *self)
+  {
+#if WETAGG_LAMMPS_VERSION >= 20220324
+    comm->forward_comm(self);
+#else
+    comm->forward_comm_fix(self);
+#endif
+  }
+
+}    // namespace compat
+}    // namespace wetagg
+
+#endif

@@ -1,0 +1,40 @@
+# Unit tests (GoogleTest), deck tests and regression tests (Python driving lmp).
+find_package(GTest REQUIRED)
+
+add_executable(test_core unit/test_hard_collision.cpp unit/test_restitution_table.cpp)
+target_link_libraries(test_core PRIVATE wetagg_core GTest::gtest_main)
+target_compile_definitions(test_core PRIVATE WETAGG_POTENTIALS_DIR="${CMAKE_SOURCE_DIR}/potentials")
+gtest_discover_tests(test_core PROPERTIES LABELS unit)
+
+set(LAMMPS_EXECUTABLE "" CACHE FILEPATH "lmp executable of the LAMMPS the plugin is built for")
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+if(NOT LAMMPS_EXECUTABLE OR NOT EXISTS "${LAMMPS_EXECUTABLE}")
+  message(FATAL_ERROR "Tests need -DLAMMPS_EXECUTABLE=/path/to/lmp (got '${LAMMPS_EXECUTABLE}'); "
+    "configure with -DBUILD_TESTING=OFF to build the plugin alone")
+endif()
+find_program(MPIEXEC_EXECUTABLE NAMES mpirun mpiexec REQUIRED)
+
+set(WETAGG_TEST_ENV
+  WETAGG_LMP=${LAMMPS_EXECUTABLE}
+  WETAGG_PLUGIN=$<TARGET_FILE:wetaggplugin>
+  WETAGG_MPIRUN=${MPIEXEC_EXECUTABLE}
+  WETAGG_SOURCE=${CMAKE_SOURCE_DIR}
+  WETAGG_LAMMPS_VERSION=${WETAGG_LAMMPS_VERSION}
+  LAMMPS_POTENTIALS=${CMAKE_SOURCE_DIR}/potentials
+  OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1)
+
+# each Python test file is one ctest test; WORKING_DIRECTORY keeps outputs in the build
+function(wetagg_python_test name script label timeout)
+  add_test(NAME ${name} COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/${script}
+           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(${name} PROPERTIES ENVIRONMENT "${WETAGG_TEST_ENV}" LABELS ${label}
+                       TIMEOUT ${timeout})
+endfunction()
+
+wetagg_python_test(deck_load deck/test_load.py deck 120)
+wetagg_python_test(deck_errors deck/test_errors.py deck 300)
+wetagg_python_test(deck_conservation deck/test_conservation.py deck 300)
+wetagg_python_test(deck_newton_mpi deck/test_newton_mpi.py deck 600)
+wetagg_python_test(deck_restart deck/test_restart.py deck 300)
+wetagg_python_test(deck_setpoint deck/test_setpoint.py deck 600)
+wetagg_python_test(regression_table1 regression/table1.py regression 2400)
