@@ -5,14 +5,22 @@
 
 #include "lammpsplugin.h"
 
-#include "error.h"
+#include "fmt/format.h"
 #include "lammps.h"
+#include "library.h"
 #include "version.h"
 
 #include "fix_hard_overlap_stats.h"
 #include "pair_hard_overlap.h"
 
+#include <string>
+
 using namespace LAMMPS_NS;
+
+// The version the plugin accepts; the tests build a copy that claims another one.
+#ifndef WETAGG_PLUGIN_BUILT_FOR
+#define WETAGG_PLUGIN_BUILT_FOR WETAGG_LAMMPS_VERSION
+#endif
 
 namespace {
 
@@ -47,19 +55,25 @@ void register_style(lammpsplugin_regfunc register_plugin, void *handle, void *lm
 
 extern "C" void lammpsplugin_init(void *lmpptr, void *handle, void *regfunc)
 {
-  auto lmp = (LAMMPS *) lmpptr;
   // A plugin is only safe in the exact LAMMPS it was compiled against: class layouts
-  // change between versions and LAMMPS itself checks nothing.
-  if (lmp->num_ver != WETAGG_LAMMPS_VERSION)
-    lmp->error->all(FLERR, "WETAGG plugin was compiled for LAMMPS version {} ({}) but this is "
-                    "LAMMPS {} ({}); rebuild the plugin against this LAMMPS source tree",
-                    WETAGG_LAMMPS_VERSION, LAMMPS_VERSION, lmp->num_ver, lmp->version);
-
+  // change between versions and LAMMPS itself checks nothing. Only the C library
+  // interface is used until the version is known to match, and a mismatch ends the
+  // run with an error rather than registering styles that would crash.
+  const int running = lammps_version(lmpptr);
+  if (running != WETAGG_PLUGIN_BUILT_FOR) {
+    const std::string msg = fmt::format(
+        "ERROR: WETAGG plugin was compiled for LAMMPS {} ({}) but this is LAMMPS {}; "
+        "rebuild it against this LAMMPS's source tree (tools/bootstrap.sh or -DLAMMPS_SOURCE_DIR)",
+        LAMMPS_VERSION, WETAGG_PLUGIN_BUILT_FOR, running);
+    lammps_command(lmpptr, fmt::format("print \"{}\"", msg).c_str());
+    lammps_command(lmpptr, "quit 1");
+    return;
+  }
   auto reg = (lammpsplugin_regfunc) regfunc;
-  register_style(reg, handle, lmp, "pair", "hard/overlap",
+  register_style(reg, handle, lmpptr, "pair", "hard/overlap",
                  "hard-particle overlap collisions (Hopkins & Louge 1990)",
                  (void *) &make_pair<PairHardOverlap>, false);
-  register_style(reg, handle, lmp, "fix", "hard/overlap/stats",
+  register_style(reg, handle, lmpptr, "fix", "hard/overlap/stats",
                  "overlap-at-detection statistics and time-step set point for hard/overlap",
                  (void *) &make_fix<FixHardOverlapStats>, true);
 }

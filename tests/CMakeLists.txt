@@ -14,7 +14,15 @@ if(NOT LAMMPS_EXECUTABLE OR NOT EXISTS "${LAMMPS_EXECUTABLE}")
 endif()
 find_program(MPIEXEC_EXECUTABLE NAMES mpirun mpiexec REQUIRED)
 
+# a copy of the plugin that claims to be built for another LAMMPS: the load must refuse it
+add_library(wetaggplugin_wrongversion MODULE ${CMAKE_SOURCE_DIR}/src/wetaggplugin.cpp
+  ${CMAKE_SOURCE_DIR}/src/pair_hard_overlap.cpp ${CMAKE_SOURCE_DIR}/src/fix_hard_overlap_stats.cpp)
+target_link_libraries(wetaggplugin_wrongversion PRIVATE wetagg_core lammps_headers)
+target_compile_definitions(wetaggplugin_wrongversion PRIVATE WETAGG_PLUGIN_BUILT_FOR=20000101)
+set_target_properties(wetaggplugin_wrongversion PROPERTIES PREFIX "" SUFFIX ".so")
+
 set(WETAGG_TEST_ENV
+  WETAGG_WRONG_PLUGIN=$<TARGET_FILE:wetaggplugin_wrongversion>
   WETAGG_LMP=${LAMMPS_EXECUTABLE}
   WETAGG_PLUGIN=$<TARGET_FILE:wetaggplugin>
   WETAGG_MPIRUN=${MPIEXEC_EXECUTABLE}

@@ -1,0 +1,83 @@
+"""Every bad input gives an ERROR: naming the problem and a non-zero exit, never a crash."""
+import os
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+from wetagg_testlib import PREAMBLE, Checks, gas_deck, run_lmp  # noqa: E402
+
+c = Checks()
+
+
+def expect_error(name, deck, needle):
+    rc, out, _ = run_lmp(deck, timeout=120)
+    crashed = any(s in out for s in ("Segmentation", "signal", "core dumped", "terminate called"))
+    has = "ERROR" in out and needle in out
+    ok = rc != 0 and has and not crashed
+    if not ok:
+        print(out[-2500:])
+    c.check(ok, f"{name}: exit {rc}, message contains '{needle}'")
+
+
+def with_pair(lines, atom_style="sphere", comm="comm_modify vel yes", ntypes=1, run="run 10"):
+    return f"""{PREAMBLE}
+units lj
+dimension 2
+atom_style {atom_style}
+{comm}
+region box block 0 10 0 10 -0.5 0.5
+create_box {ntypes} box
+create_atoms 1 random 20 1234 NULL
+{lines}
+fix 1 all nve
+{run}
+"""
+
+
+expect_error("pair_style with an argument", with_pair("pair_style hard/overlap 2.5\npair_coeff * * 0.5"),
+             "takes no arguments")
+expect_error("pair_coeff with too few arguments", with_pair("pair_style hard/overlap\npair_coeff 1 1"),
+             "expects 'I J e'")
+expect_error("pair_coeff with too many arguments", with_pair("pair_style hard/overlap\npair_coeff 1 1 0.5 0.1"),
+             "expects 'I J e'")
+expect_error("restitution above 1", with_pair("pair_style hard/overlap\npair_coeff 1 1 1.5"),
+             "restitution 1.5 is outside [0,1]")
+expect_error("restitution below 0", with_pair("pair_style hard/overlap\npair_coeff 1 1 -0.2"),
+             "restitution -0.2 is outside [0,1]")
+expect_error("non-numeric restitution", with_pair("pair_style hard/overlap\npair_coeff 1 1 abc"),
+             "abc")
+expect_error("type out of range", with_pair("pair_style hard/overlap\npair_coeff 1 3 0.5"),
+             "3")
+expect_error("missing comm_modify vel yes", with_pair("pair_style hard/overlap\npair_coeff * * 0.5", comm=""),
+             "comm_modify vel yes")
+expect_error("atom style without diameters", with_pair("mass * 1.0\npair_style hard/overlap\npair_coeff * * 0.5",
+                                                         atom_style="atomic"),
+             "atom_style sphere")
+expect_error("coefficient I,J missing (no mixing)",
+             with_pair("pair_style hard/overlap\npair_coeff 1 1 0.5\npair_coeff 2 2 0.5", ntypes=2),
+             "atom types 1 and 2 is not set")
+expect_error("coefficient I,I missing",
+             with_pair("pair_style hard/overlap\npair_coeff 1 1 0.5", ntypes=2), "pair coeffs are not set")
+expect_error("unknown material in file",
+             with_pair("pair_style hard/overlap\npair_coeff * * wetagg_table2.restitution granular glass", ntypes=2),
+             "no restitution for materials 'granular' and 'glass'")
+expect_error("wrong number of material names",
+             with_pair("pair_style hard/overlap\npair_coeff * * wetagg_table2.restitution granular", ntypes=2),
+             "one material name per atom type")
+expect_error("missing restitution file",
+             with_pair("pair_style hard/overlap\npair_coeff * * no_such_file.restitution granular"),
+             "no_such_file.restitution")
+expect_error("stats fix without hard/overlap",
+             with_pair("pair_style zero 1.0\npair_coeff * *\ncomm_modify vel yes\nfix s all hard/overlap/stats"),
+             "requires pair style hard/overlap")
+expect_error("stats fix target out of range",
+             with_pair("pair_style hard/overlap\npair_coeff * * 0.5\nfix s all hard/overlap/stats target 0.7"),
+             "target 0.7 must lie in (0, 0.5)")
+expect_error("stats fix unknown keyword",
+             with_pair("pair_style hard/overlap\npair_coeff * * 0.5\nfix s all hard/overlap/stats goal 0.1"),
+             "Unknown fix hard/overlap/stats keyword: goal")
+
+# and the good file works: types mapped to materials
+rc, out, _ = run_lmp(with_pair("pair_style hard/overlap\npair_coeff * * wetagg_table2.restitution granular agglomerate\n"
+                               "set type 1 diameter 1.0", ntypes=2))
+c.check(rc == 0, f"pair_coeff from the shipped potential file runs (exit {rc})")
+c.finish()
