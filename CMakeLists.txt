@@ -32,10 +32,10 @@ target_link_libraries(wetagg_core PUBLIC Eigen3::Eigen)
 target_compile_options(wetagg_core PRIVATE -Wall -Wextra)
 
 # the plugin: one loader registering every style
+set(WETAGG_STYLE_SOURCES src/pair_hard_overlap.cpp src/fix_hard_overlap_stats.cpp src/wetagg_info.cpp)
 add_library(wetaggplugin MODULE
-  src/wetaggplugin.cpp
-  src/pair_hard_overlap.cpp
-  src/fix_hard_overlap_stats.cpp)
+  src/wetaggplugin.cpp ${WETAGG_STYLE_SOURCES})
+target_compile_definitions(wetaggplugin PRIVATE WETAGG_VERSION="${PROJECT_VERSION}")
 target_link_libraries(wetaggplugin PRIVATE wetagg_core lammps_headers)
 target_compile_options(wetaggplugin PRIVATE -Wall)
 set_target_properties(wetaggplugin PROPERTIES PREFIX "" SUFFIX ".so")

@@ -12,6 +12,7 @@
 
 #include "fix_hard_overlap_stats.h"
 #include "pair_hard_overlap.h"
+#include "wetagg_info.h"
 
 #include <string>
 
@@ -25,6 +26,10 @@ using namespace LAMMPS_NS;
 namespace {
 
 template <class T> void *make_pair(LAMMPS *lmp)
+{
+  return new T(lmp);
+}
+template <class T> void *make_command(LAMMPS *lmp)
 {
   return new T(lmp);
 }
@@ -76,4 +81,6 @@ extern "C" void lammpsplugin_init(void *lmpptr, void *handle, void *regfunc)
   register_style(reg, handle, lmpptr, "fix", "hard/overlap/stats",
                  "overlap-at-detection statistics and time-step set point for hard/overlap",
                  (void *) &make_fix<FixHardOverlapStats>, true);
+  register_style(reg, handle, lmpptr, "command", "wetagg", "reports the loaded WETAGG package",
+                 (void *) &make_command<WetaggInfo>, false);
 }

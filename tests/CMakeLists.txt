@@ -15,8 +15,8 @@ endif()
 find_program(MPIEXEC_EXECUTABLE NAMES mpirun mpiexec REQUIRED)
 
 # a copy of the plugin that claims to be built for another LAMMPS: the load must refuse it
-add_library(wetaggplugin_wrongversion MODULE ${CMAKE_SOURCE_DIR}/src/wetaggplugin.cpp
-  ${CMAKE_SOURCE_DIR}/src/pair_hard_overlap.cpp ${CMAKE_SOURCE_DIR}/src/fix_hard_overlap_stats.cpp)
+list(TRANSFORM WETAGG_STYLE_SOURCES PREPEND ${CMAKE_SOURCE_DIR}/ OUTPUT_VARIABLE _styles)
+add_library(wetaggplugin_wrongversion MODULE ${CMAKE_SOURCE_DIR}/src/wetaggplugin.cpp ${_styles})
 target_link_libraries(wetaggplugin_wrongversion PRIVATE wetagg_core lammps_headers)
 target_compile_definitions(wetaggplugin_wrongversion PRIVATE WETAGG_PLUGIN_BUILT_FOR=20000101)
 set_target_properties(wetaggplugin_wrongversion PROPERTIES PREFIX "" SUFFIX ".so")

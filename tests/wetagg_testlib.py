@@ -25,8 +25,10 @@ def run_lmp(deck, variables=None, nprocs=1, workdir=None, timeout=1200):
     path = os.path.join(workdir, "in.test")
     with open(path, "w") as fh:
         fh.write(deck)
-    args = [LMP, "-in", "in.test", "-log", "log.lammps", "-var", "plugin", PLUGIN]
-    for key, value in (variables or {}).items():
+    variables = dict(variables or {})
+    variables.setdefault("plugin", PLUGIN)
+    args = [LMP, "-in", "in.test", "-log", "log.lammps"]
+    for key, value in variables.items():
         args += ["-var", key, str(value)]
     if nprocs > 1:
         args = [MPIRUN, "-np", str(nprocs), "--oversubscribe"] + args
@@ -100,13 +102,14 @@ class Checks:
 
 
 PREAMBLE = """plugin load ${plugin}
-if "$(is_available(pair,hard/overlap)) == 0" then "print 'ERROR: WETAGG plugin did not load'" "quit 2"
+wetagg
 """
 
 
 def gas_deck(nx=20, ny=20, spacing=1.25, dim=2, newton="on", deform=True, temp=1.0, seed=8273,
-             e="0.9", dt=0.01, extra_setup="", run=""):
-    """A small sheared (or resting) hard-disk/sphere gas on a lattice."""
+             e="0.9", dt=0.01, extra_setup="", run="", data=None):
+    """A small sheared (or resting) hard-disk/sphere gas on a lattice, or read from a
+    data file (positions, velocities and IDs then do not depend on the rank count)."""
     if dim == 2:
         region = f"region box prism 0 {nx*spacing} 0 {ny*spacing} -0.5 0.5 0 0 0 units box"
         lattice = f"lattice sq {1.0/spacing**2} origin 0.5 0.5 0.0"
@@ -117,6 +120,17 @@ def gas_deck(nx=20, ny=20, spacing=1.25, dim=2, newton="on", deform=True, temp=1
         fix2d = ""
     shear = f"velocity all ramp vx 0.0 {ny*spacing} y 0.0 {ny*spacing} sum yes units box\n" \
             "fix shear all deform 1 xy erate 1.0 remap v flip yes" if deform else ""
+    if data:
+        build = f"read_data {data}"
+        velocity = "fix shear all deform 1 xy erate 1.0 remap v flip yes" if deform else ""
+    else:
+        build = f"""{region}
+create_box 2 box
+{lattice}
+create_atoms 1 box
+set type 1 diameter 1.0
+set type 1 mass 1.0"""
+        velocity = f"velocity all create {temp} {seed} dist gaussian mom yes\n{shear}"
     return f"""{PREAMBLE}
 units lj
 dimension {dim}
@@ -124,18 +138,12 @@ atom_style sphere
 boundary p p p
 newton {newton}
 comm_modify vel yes
-{region}
-create_box 2 box
-{lattice}
-create_atoms 1 box
-set type 1 diameter 1.0
-set type 1 mass 1.0
+{build}
 pair_style hard/overlap
 pair_coeff * * {e}
 neighbor 0.3 bin
 neigh_modify delay 0 every 1 check yes
-velocity all create {temp} {seed} dist gaussian mom yes
-{shear}
+{velocity}
 fix move all nve
 {fix2d}
 timestep {dt}

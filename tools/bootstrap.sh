@@ -85,10 +85,10 @@ fetch_source() {  # $1 flavour -> prints source dir
 }
 
 build_lammps() {  # $1 flavour $2 source dir
-  local fl=$1 src=$2 bld="$cache/build-$1" inst="$cache/lammps-$1"
-  if [ -x "$inst/bin/lmp" ] && [ -f "$bld/.done" ]; then say "LAMMPS ($fl): cached in $inst"; return; fi
+  local fl=$1 src=$2 bld="$cache/build-$1"
+  if [ -x "$bld/lmp" ] && [ -f "$bld/.done" ]; then say "LAMMPS ($fl): cached in $bld"; return; fi
   say "configuring stock LAMMPS ($fl) with PLUGIN GRANULAR MPI shared exceptions"
-  cmake -S "$src/cmake" -B "$bld" -DCMAKE_BUILD_TYPE=Release -DCMAKE_INSTALL_PREFIX="$inst" \
+  cmake -S "$src/cmake" -B "$bld" -DCMAKE_BUILD_TYPE=Release \
     -DBUILD_SHARED_LIBS=on -DLAMMPS_EXCEPTIONS=on -DBUILD_MPI=on -DBUILD_OMP=off \
     -DPKG_PLUGIN=on -DPKG_GRANULAR=on -DLAMMPS_SIZES=smallbig -DBUILD_TOOLS=off \
     -DBUILD_DOC=off -DWITH_JPEG=off -DWITH_PNG=off -DWITH_FFMPEG=off -DWITH_GZIP=on \
@@ -97,22 +97,21 @@ build_lammps() {  # $1 flavour $2 source dir
   say "building LAMMPS ($fl) with $jobs jobs (a few minutes; log: $bld.build.log)"
   cmake --build "$bld" -j "$jobs" >"$bld.build.log" 2>&1 \
     || { tail -30 "$bld.build.log"; die "LAMMPS ($fl) build failed (log: $bld.build.log)"; }
-  cmake --install "$bld" >"$bld.install.log" 2>&1 || die "LAMMPS ($fl) install failed"
   touch "$bld/.done"
-  say "LAMMPS ($fl) installed in $inst"
+  say "LAMMPS ($fl) built: $bld/lmp (used from its build folder, which knows where liblammps is)"
 }
 
 build_plugin() {  # $1 flavour $2 source dir
-  local fl=$1 src=$2 out="$here/build-$1" inst="$cache/lammps-$1"
+  local fl=$1 src=$2 out="$here/build-$1" lmp="$cache/build-$1/lmp"
   say "building wetaggplugin.so against LAMMPS ($fl) in $out"
   cmake -S "$here" -B "$out" -DCMAKE_BUILD_TYPE=Release -DLAMMPS_SOURCE_DIR="$src" \
-    -DLAMMPS_BINARY_DIR="$cache/build-$fl" -DLAMMPS_EXECUTABLE="$inst/bin/lmp" >"$out.configure.log" 2>&1 \
+    -DLAMMPS_BINARY_DIR="$cache/build-$fl" -DLAMMPS_EXECUTABLE="$lmp" >"$out.configure.log" 2>&1 \
     || { tail -30 "$out.configure.log"; die "plugin configuration failed"; }
   cmake --build "$out" -j "$jobs" 2>&1 | tail -n 3
   [ "${PIPESTATUS[0]}" = 0 ] || die "plugin build failed"
   # a stable name for scripts: build/ points at the default (stable) flavour
   [ "$fl" = stable ] && ln -sfn "build-$fl" "$here/build"
-  say "plugin: $out/wetaggplugin.so ; LAMMPS: $inst/bin/lmp"
+  say "plugin: $out/wetaggplugin.so ; LAMMPS: $lmp"
 }
 
 case "$which" in stable|newest) flavours=("$which") ;; all) flavours=(stable newest) ;;

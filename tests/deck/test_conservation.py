@@ -9,9 +9,8 @@ from wetagg_testlib import Checks, gas_deck, run_ok, thermo  # noqa: E402
 c = Checks()
 run = """compute p all reduce sum vx vy vz
 compute coll all pair hard/overlap
-variable ke equal ke
 thermo_style custom step c_p[1] c_p[2] c_p[3] c_coll[1] ke
-thermo_modify format float %22.15e
+thermo_modify format float %22.15e norm no
 thermo 1
 run 300
 """
@@ -26,8 +25,8 @@ for dim, nx, ny in ((2, 24, 24), (3, 8, 8)):
             drift = max(abs(r[k] - p0[i]) for r in rows for i, k in enumerate(("c_p[1]", "c_p[2]", "c_p[3]")))
             ncoll = sum(r["c_coll[1]"] for r in rows)
             natoms = nx * ny * (nx if dim == 3 else 1)
-            ke_lost = rows[0]["ke"] > rows[-1]["ke"]
+            ke_lost = rows[0]["KinEng"] > rows[-1]["KinEng"]
             c.check(ncoll > natoms and drift < 1e-11 * natoms and ke_lost,
                     f"{dim}D newton {newton} {np_} ranks: {ncoll:.0f} collisions in {len(rows)} steps, "
-                    f"max momentum drift {drift:.2e}, energy {rows[0]['ke']:.4f} -> {rows[-1]['ke']:.4f}")
+                    f"max momentum drift {drift:.2e}, energy {rows[0]['KinEng']:.4f} -> {rows[-1]['KinEng']:.4f}")
 c.finish()

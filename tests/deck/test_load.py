@@ -10,10 +10,11 @@ c = Checks()
 rc, out, _ = run_lmp(PREAMBLE + "plugin list\n")
 c.check(rc == 0, f"plugin loads (exit code {rc})")
 c.check("hard/overlap" in out and "hard/overlap/stats" in out, "plugin list shows pair hard/overlap and fix hard/overlap/stats")
+c.check("WETAGG 0.1.0 loaded" in out, "command wetagg reports the package")
 
 # a plugin file that does not exist: LAMMPS only logs it, the deck's guard stops the run
 rc, out, _ = run_lmp(PREAMBLE + "print 'SHOULD NOT RUN'\n", variables={"plugin": "/nonexistent/wetaggplugin.so"})
-c.check(rc != 0 and "ERROR: WETAGG plugin did not load" in out and "SHOULD NOT RUN" not in out,
+c.check(rc != 0 and "Unknown command" in out and "wetagg" in out and "SHOULD NOT RUN" not in out,
         f"missing plugin file fails loudly through the guard (exit code {rc})")
 
 # a plugin built for another LAMMPS version is refused with a message naming both versions

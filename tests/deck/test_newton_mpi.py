@@ -10,12 +10,17 @@ from wetagg_testlib import Checks, gas_deck, read_dump, run_ok, thermo  # noqa: 
 c = Checks()
 
 
+# the initial state is written once, so atom IDs and velocities do not depend on the ranks
+_, init_dir = run_ok(gas_deck(nx=24, ny=24, spacing=1.2, deform=True, e="0.8", run="write_data init.data"))
+DATA = os.path.join(init_dir, "init.data")
+
+
 def trajectory(newton, nprocs, steps):
     run = f"""dump d all custom {steps} final.dump id x y vx vy
 dump_modify d sort id format float %20.15g
 run {steps}
 """
-    deck = gas_deck(nx=24, ny=24, spacing=1.2, newton=newton, deform=True, e="0.8", dt=0.01, run=run)
+    deck = gas_deck(newton=newton, deform=True, e="0.8", dt=0.01, run=run, data=DATA)
     _, wd = run_ok(deck, nprocs=nprocs)
     return read_dump(os.path.join(wd, "final.dump"))[1]
 
