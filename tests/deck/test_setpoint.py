@@ -21,12 +21,15 @@ def chunks(out):
 
 results = {}
 for f in (0.02, 0.01):
-    out, wd = run_ok(deck, variables={"nu": 0.5, "Ld": 30, "f": f, "strain": 6, "chunk": 1.0, "out": "sp"})
+    out, wd = run_ok(deck, variables={"nu": 0.5, "Ld": 30, "f": f, "strain": 12, "chunk": 1.0, "out": "sp"})
     ch = chunks(out)
     results[f] = ch
     last = ch[-1]
-    c.check(abs(last[3] - f) < 0.1 * f,
-            f"f = {f}: mean overlap at detection in the last chunk {last[3]:.5f} (dt {last[2]:.5f}, max {last[4]:.4f})")
+    tail = [x[3] for x in ch[-4:]]
+    mean_tail = sum(tail) / len(tail)
+    c.check(abs(mean_tail - f) < 0.05 * f,
+            f"f = {f}: mean overlap at detection over the last 4 chunks {mean_tail:.5f} "
+            f"(chunks: {', '.join('%.5f' % x for x in tail)}; dt {last[2]:.5f}, max {last[4]:.4f})")
     m = re.search(r"WETAGG done time (\S+) xy (\S+) ly (\S+)", out)
     tend, xy, ly = (float(x) for x in m.groups())
     # the tilt flips by one box length lx = ly whenever |xy| passes lx/2, so the strain
