@@ -19,6 +19,7 @@
 #include "error.h"
 #include "force.h"
 #include "memory.h"
+#include "modify.h"
 #include "neigh_list.h"
 #include "update.h"
 #include "utils.h"
@@ -29,14 +30,17 @@
 
 using namespace LAMMPS_NS;
 
-enum { NCOLL = 0, NFRESH, OVERLAP_SUM, NEXTRA };
+enum { NCOLL = 0, NFRESH, OVERLAP_SUM, NSWEEPS, NUNCONVERGED, NEXTRA };
 
-PairHardOverlap::PairHardOverlap(LAMMPS *lmp) : Pair(lmp), restitution(nullptr)
+PairHardOverlap::PairHardOverlap(LAMMPS *lmp) :
+    Pair(lmp), restitution(nullptr), max_sweeps(100), tolerance(1e-8), comm_mode(COMM_COUNTS),
+    sweeps_done(0), unconverged_steps(0)
 {
+  comm_forward = 3;
   single_enable = 0;
   restartinfo = 1;
   no_virial_fdotr_compute = 1;    // virial is tallied pair by pair from the impulses
-  nextra = NEXTRA;                // compute pair: collisions, fresh contacts, overlap sum
+  nextra = NEXTRA;    // compute pair: collisions, fresh contacts, overlap sum, sweeps, unconverged
   pvector = new double[nextra];
   for (int k = 0; k < nextra; ++k) pvector[k] = 0.0;
 }
@@ -67,9 +71,24 @@ void PairHardOverlap::allocate()
 
 void PairHardOverlap::settings(int narg, char **arg)
 {
-  if (narg != 0)
-    error->all(FLERR, "Pair style hard/overlap takes no arguments, got {} (first: '{}')", narg,
-               arg[0]);
+  int iarg = 0;
+  while (iarg < narg) {
+    if (iarg + 2 > narg)
+      error->all(FLERR, "Pair style hard/overlap keyword '{}' needs a value", arg[iarg]);
+    if (strcmp(arg[iarg], "sweeps") == 0) {
+      max_sweeps = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
+      if (max_sweeps < 1)
+        error->all(FLERR, "Pair style hard/overlap sweeps {} must be at least 1", arg[iarg + 1]);
+    } else if (strcmp(arg[iarg], "tolerance") == 0) {
+      tolerance = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (!(tolerance > 0.0 && tolerance < 1.0))
+        error->all(FLERR, "Pair style hard/overlap tolerance {} must lie in (0,1)", arg[iarg + 1]);
+    } else {
+      error->all(FLERR, "Unknown pair style hard/overlap keyword '{}' (expected sweeps or tolerance)",
+                 arg[iarg]);
+    }
+    iarg += 2;
+  }
 }
 
 void PairHardOverlap::set_coeff(int ilo, int ihi, int jlo, int jhi, double e)
@@ -157,6 +176,10 @@ void PairHardOverlap::init_style()
                "use 'comm_modify vel yes'");
   wetagg::compat::request_size_newtoff_list(neighbor, this, instance_me);
 
+  // keeps Lees-Edwards velocities right across box flips (see fix_flip_guard.h)
+  if (domain->triclinic && modify->find_fix("WETAGG_FLIPGUARD") < 0)
+    modify->add_fix("WETAGG_FLIPGUARD all WETAGG/FLIPGUARD");
+
   // the cutoff of each type pair is the largest contact distance present
   const int ntypes = atom->ntypes;
   std::vector<double> local(ntypes + 1, 0.0);
@@ -185,16 +208,18 @@ void PairHardOverlap::compute(int eflag, int vflag)
   const double *rmass = atom->rmass;
   const int *type = atom->type;
   const int nlocal = atom->nlocal;
+  const int nall = nlocal + atom->nghost;
   const double dt = update->dt;
 
-  dv.assign(3 * static_cast<size_t>(nlocal), 0.0);
   last_step = wetagg::OverlapStats();
+  solver.clear();
 
   const int inum = list->inum;
   const int *ilist = list->ilist;
   const int *numneigh = list->numneigh;
   int **firstneigh = list->firstneigh;
 
+  // 1. every pair that overlaps after the drift and approaches
   wetagg::PairContact c;
   for (int ii = 0; ii < inum; ++ii) {
     const int i = ilist[ii];
@@ -202,45 +227,106 @@ void PairHardOverlap::compute(int eflag, int vflag)
     for (int jj = 0; jj < numneigh[i]; ++jj) {
       const int j = jlist[jj] & NEIGHMASK;
       c.contact = radius[i] + radius[j];
-      for (int k = 0; k < 3; ++k) {
-        c.delta[k] = x[i][k] - x[j][k];
-        c.dv[k] = v[i][k] - v[j][k];
-      }
+      for (int k = 0; k < 3; ++k) c.delta[k] = x[i][k] - x[j][k];
       c.rsq = c.delta[0] * c.delta[0] + c.delta[1] * c.delta[1] + c.delta[2] * c.delta[2];
-      if (c.rsq >= c.contact * c.contact) continue;
-
-      const wetagg::CollisionOutcome out =
-          wetagg::hard_collision(c, rmass[i], rmass[j], restitution[type[i]][type[j]]);
-      if (!out.collides) continue;
-
-      const bool owned_j = j < nlocal;
-      for (int k = 0; k < 3; ++k) {
-        dv[3 * i + k] += out.impulse_i[k] / rmass[i];
-        if (owned_j) dv[3 * j + k] -= out.impulse_i[k] / rmass[j];
+      if (c.rsq >= c.contact * c.contact || c.rsq == 0.0) continue;
+      for (int k = 0; k < 3; ++k) c.dv[k] = v[i][k] - v[j][k];
+      const double r = sqrt(c.rsq);
+      if (!solver.add(i, j, c.delta, r, c.dv, rmass[i], rmass[j], restitution[type[i]][type[j]]))
+        continue;
+      // a pair with a ghost is seen on two ranks (or from both periodic images): each
+      // sighting counts one half
+      const double w = j < nlocal ? 1.0 : 0.5;
+      last_step.collisions += w;
+      if (wetagg::fresh_contact(c, dt)) {
+        const double overlap = (c.contact - r) / c.contact;
+        last_step.fresh += w;
+        last_step.overlap_sum += w * overlap;
+        last_step.overlap_max = MAX(last_step.overlap_max, overlap);
       }
-      // a pair with a ghost is seen on two ranks: each counts one half of it
-      const bool fresh = wetagg::fresh_contact(c, dt);
-      if (owned_j) {
-        last_step.add_collision(fresh, out.overlap);
-      } else {
-        wetagg::OverlapStats half;
-        half.add_collision(fresh, out.overlap);
-        half.collisions *= 0.5;
-        half.fresh *= 0.5;
-        half.overlap_sum *= 0.5;
-        last_step.merge(half);
-      }
-      // collisional stress: the impulse spread over the step acts as force J/dt
-      if (evflag) ev_tally(i, j, nlocal, 0, 0.0, 0.0, out.scale / dt, c.delta[0], c.delta[1], c.delta[2]);
     }
   }
 
+  // 2. contact counts of owned atoms, shared with their ghosts, set the relaxation
+  solver.count(nall, counts);
+  comm_mode = COMM_COUNTS;
+  wetagg::compat::forward_comm(comm, this);
+  solver.set_weights(counts);
+  int multi_local = 0;
+  for (const auto &ct : solver.contacts())
+    if (ct.weight < 1.0) multi_local = 1;
+  int multi = 0;
+  MPI_Allreduce(&multi_local, &multi, 1, MPI_INT, MPI_MAX, world);
+
+  // 3. sweeps until every target is met (one suffices when all contacts are binary)
+  dv.assign(3 * static_cast<size_t>(nall), 0.0);
+  inv_mass.resize(nall);
+  for (int i = 0; i < nall; ++i) inv_mass[i] = 1.0 / rmass[i];
+  solver.sweep(v, dv.data(), inv_mass.data(), nlocal);
+  sweeps_done = 1;
+  double worst = 0.0;
+  if (multi) {
+    comm_mode = COMM_INCREMENTS;
+    while (true) {
+      wetagg::compat::forward_comm(comm, this);
+      const double local = solver.residual(v, dv.data());
+      MPI_Allreduce(&local, &worst, 1, MPI_DOUBLE, MPI_MAX, world);
+      if (worst <= tolerance || sweeps_done >= max_sweeps) break;
+      solver.sweep(v, dv.data(), inv_mass.data(), nlocal);
+      ++sweeps_done;
+    }
+    if (worst > tolerance) ++unconverged_steps;
+  }
   for (int i = 0; i < nlocal; ++i)
     for (int k = 0; k < 3; ++k) v[i][k] += dv[3 * i + k];
+
+  // 4. collisional stress: each impulse spread over the step acts as a force P n / dt
+  if (evflag)
+    for (const auto &ct : solver.contacts()) {
+      if (ct.impulse <= 0.0) continue;
+      const int i = ct.i, j = ct.j;
+      const double delx = x[i][0] - x[j][0], dely = x[i][1] - x[j][1], delz = x[i][2] - x[j][2];
+      const double r = sqrt(delx * delx + dely * dely + delz * delz);
+      ev_tally(i, j, nlocal, 0, 0.0, 0.0, ct.impulse / (r * dt), delx, dely, delz);
+    }
 
   pvector[NCOLL] = last_step.collisions;
   pvector[NFRESH] = last_step.fresh;
   pvector[OVERLAP_SUM] = last_step.overlap_sum;
+  // summed over ranks by compute pair, so only rank 0 reports the (global) counts
+  pvector[NSWEEPS] = comm->me == 0 ? sweeps_done : 0.0;
+  pvector[NUNCONVERGED] = comm->me == 0 ? static_cast<double>(unconverged_steps) : 0.0;
+}
+
+int PairHardOverlap::pack_forward_comm(int n, int *list, double *buf, int /*pbc_flag*/, int * /*pbc*/)
+{
+  // velocity increments and counts do not change under periodic or Lees-Edwards shifts
+  int m = 0;
+  for (int ii = 0; ii < n; ++ii) {
+    const int j = list[ii];
+    if (comm_mode == COMM_COUNTS) {
+      buf[m++] = counts[j];
+    } else {
+      buf[m++] = dv[3 * j];
+      buf[m++] = dv[3 * j + 1];
+      buf[m++] = dv[3 * j + 2];
+    }
+  }
+  return m;
+}
+
+void PairHardOverlap::unpack_forward_comm(int n, int first, double *buf)
+{
+  int m = 0;
+  for (int i = first; i < first + n; ++i) {
+    if (comm_mode == COMM_COUNTS) {
+      counts[i] = buf[m++];
+    } else {
+      dv[3 * i] = buf[m++];
+      dv[3 * i + 1] = buf[m++];
+      dv[3 * i + 2] = buf[m++];
+    }
+  }
 }
 
 void PairHardOverlap::write_restart(FILE *fp)

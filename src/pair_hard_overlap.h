@@ -12,6 +12,7 @@ PairStyle(hard/overlap,PairHardOverlap);
 #ifndef LMP_PAIR_HARD_OVERLAP_H
 #define LMP_PAIR_HARD_OVERLAP_H
 
+#include "core/contact_solver.h"
 #include "core/overlap_stats.h"
 #include "pair.h"
 
@@ -33,6 +34,8 @@ class PairHardOverlap : public Pair {
   void write_restart(FILE *) override;
   void read_restart(FILE *) override;
   void *extract(const char *, int &) override;
+  int pack_forward_comm(int, int *, double *, int, int *) override;
+  void unpack_forward_comm(int, int, double *) override;
 
   // statistics of the last step on this rank (pairs with a ghost count one half)
   const wetagg::OverlapStats &step_stats() const { return last_step; }
@@ -40,7 +43,15 @@ class PairHardOverlap : public Pair {
  protected:
   double **restitution;             // e[I][J]
   std::vector<double> maxrad;       // largest radius of each type, for the cutoffs
-  std::vector<double> dv;           // velocity increments of owned atoms in a step
+  int max_sweeps;                   // limit of solver sweeps per step
+  double tolerance;                 // relative violation of the restitution targets accepted
+  enum { COMM_COUNTS, COMM_INCREMENTS } comm_mode;
+  int sweeps_done;                  // in the last step
+  bigint unconverged_steps;         // steps that hit max_sweeps
+  wetagg::ContactSolver solver;
+  std::vector<double> dv;           // velocity increments in a step, 3 per owned+ghost atom
+  std::vector<double> counts;       // contacts per owned+ghost atom in a step
+  std::vector<double> inv_mass;
   wetagg::OverlapStats last_step;
 
   void allocate();

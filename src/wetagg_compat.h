@@ -39,12 +39,12 @@ namespace compat {
 #endif
   }
 
-  template <class Style> inline void forward_comm(LAMMPS_NS::Comm *comm, Style *self)
+  inline void forward_comm(LAMMPS_NS::Comm *comm, LAMMPS_NS::Pair *pair)
   {
 #if WETAGG_LAMMPS_VERSION >= 20220324
-    comm->forward_comm(self);
+    comm->forward_comm(pair);
 #else
-    comm->forward_comm_fix(self);
+    comm->forward_comm_pair(pair);
 #endif
   }
 

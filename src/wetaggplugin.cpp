@@ -10,6 +10,7 @@
 #include "library.h"
 #include "version.h"
 
+#include "fix_flip_guard.h"
 #include "fix_hard_overlap_stats.h"
 #include "pair_hard_overlap.h"
 #include "wetagg_info.h"
@@ -81,6 +82,9 @@ extern "C" void lammpsplugin_init(void *lmpptr, void *handle, void *regfunc)
   register_style(reg, handle, lmpptr, "fix", "hard/overlap/stats",
                  "overlap-at-detection statistics and time-step set point for hard/overlap",
                  (void *) &make_fix<FixHardOverlapStats>, true);
+  register_style(reg, handle, lmpptr, "fix", "WETAGG/FLIPGUARD",
+                 "internal: neighbor rebuilds around box flips for Lees-Edwards velocities",
+                 (void *) &make_fix<FixFlipGuard>, true);
   register_style(reg, handle, lmpptr, "command", "wetagg", "reports the loaded WETAGG package",
                  (void *) &make_command<WetaggInfo>, false);
 }

@@ -1,0 +1,89 @@
+#include "contact_solver.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace wetagg {
+
+bool ContactSolver::add(int i, int j, const double *delta, double r, const double *v_rel,
+                        double mi, double mj, double e)
+{
+  Contact c;
+  c.i = i;
+  c.j = j;
+  for (int k = 0; k < 3; ++k) c.n[k] = delta[k] / r;
+  c.g0 = v_rel[0] * c.n[0] + v_rel[1] * c.n[1] + v_rel[2] * c.n[2];
+  if (c.g0 >= 0.0) return false;
+  c.mu = mi * mj / (mi + mj);
+  c.target = -e * c.g0;
+  c.weight = 1.0;
+  c.impulse = 0.0;
+  contacts_.push_back(c);
+  return true;
+}
+
+void ContactSolver::count(int n, std::vector<double> &counts) const
+{
+  counts.assign(n, 0.0);
+  for (const Contact &c : contacts_) {
+    if (c.i < n) counts[c.i] += 1.0;
+    if (c.j < n) counts[c.j] += 1.0;
+  }
+}
+
+void ContactSolver::set_weights(const std::vector<double> &counts)
+{
+  // Gershgorin bound of the Delassus operator scaled by its diagonal: the relaxed
+  // Jacobi iteration contracts for every mass ratio
+  for (Contact &c : contacts_) c.weight = 1.0 / std::max(1.0, counts[c.i] + counts[c.j] - 1.0);
+}
+
+double ContactSolver::normal_velocity(const Contact &c, const double *const *v, const double *dv) const
+{
+  double g = 0.0;
+  for (int k = 0; k < 3; ++k)
+    g += (v[c.i][k] + dv[3 * c.i + k] - v[c.j][k] - dv[3 * c.j + k]) * c.n[k];
+  return g;
+}
+
+double ContactSolver::violation(const Contact &c, double g) const
+{
+  // target met exactly while pushing, or exceeded without a push
+  const double miss = c.impulse > 0.0 ? std::fabs(g - c.target) : std::max(0.0, c.target - g);
+  return miss / -c.g0;
+}
+
+double ContactSolver::sweep(const double *const *v, double *dv, const double *inv_mass, int nowned)
+{
+  // all corrections from the same velocities, applied afterwards (Jacobi)
+  static thread_local std::vector<double> change;
+  change.resize(contacts_.size());
+  double worst = 0.0;
+  for (std::size_t k = 0; k < contacts_.size(); ++k) {
+    Contact &c = contacts_[k];
+    const double g = normal_velocity(c, v, dv);
+    worst = std::max(worst, violation(c, g));
+    const double updated = std::max(0.0, c.impulse + c.weight * c.mu * (c.target - g));
+    change[k] = updated - c.impulse;
+    c.impulse = updated;
+  }
+  for (std::size_t k = 0; k < contacts_.size(); ++k) {
+    const Contact &c = contacts_[k];
+    if (change[k] == 0.0) continue;
+    for (int d = 0; d < 3; ++d) {
+      const double p = change[k] * c.n[d];
+      if (c.i < nowned) dv[3 * c.i + d] += p * inv_mass[c.i];
+      if (c.j < nowned) dv[3 * c.j + d] -= p * inv_mass[c.j];
+    }
+  }
+  return worst;
+}
+
+double ContactSolver::residual(const double *const *v, const double *dv) const
+{
+  double worst = 0.0;
+  for (const Contact &c : contacts_) worst = std::max(worst, violation(c, normal_velocity(c, v, dv)));
+  return worst;
+}
+
+}    // namespace wetagg

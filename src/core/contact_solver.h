@@ -1,0 +1,71 @@
+/* WETAGG: simultaneous resolution of all collisions of one step, no LAMMPS types.
+
+   After the drift of a step every overlapping, approaching pair k (normal n_k from j
+   to i, normal relative velocity g_k < 0) must leave with g_k' = -e_k g_k. A particle
+   may sit in several such pairs at once. Summing binary impulses computed from the
+   pre-collision velocities (plain Jacobi) over- or under-shoots those targets and
+   creates or destroys energy; the rule here instead finds the impulses P_k >= 0 that
+   meet every target simultaneously (where a target can be met with a push), by
+   projected, relaxed Jacobi sweeps:
+
+       P_k <- max(0, P_k + w_k mu_k (target_k - g_k')),  w_k = 1/(n_i + n_j - 1),
+
+   n_i being the number of such pairs of particle i. For an isolated pair w = 1 and one
+   sweep gives the exact binary outcome. At convergence the kinetic energy changes by
+   sum_k P_k (g_k + g_k')/2 = -sum_k P_k (1 - e_k) |g_k| / 2: exactly conserved at e = 1,
+   never created otherwise. Each sweep uses only the velocities at its start, so the
+   result does not depend on the order of the pairs, on newton or on the rank count.
+
+   The solver updates the velocity increments of 'owned' particles only (index below
+   nowned): a contact with a non-owned copy of a particle is also held by the rank or
+   periodic image that owns it, and the caller communicates increments between sweeps. */
+
+#ifndef WETAGG_CORE_CONTACT_SOLVER_H
+#define WETAGG_CORE_CONTACT_SOLVER_H
+
+#include <vector>
+
+namespace wetagg {
+
+struct Contact {
+  int i, j;           // particle indices
+  double n[3];        // unit normal from j to i
+  double mu;          // reduced mass
+  double target;      // required normal relative velocity after the step (>= 0)
+  double weight;      // relaxation w_k, set by ContactSolver::set_weights
+  double impulse;     // accumulated impulse P_k >= 0 along n
+  double g0;          // normal relative velocity before the collisions (< 0)
+};
+
+class ContactSolver {
+ public:
+  // Adds pair (i, j) if it approaches (g0 < 0); returns whether it was added.
+  // delta = x_i - x_j, r = |delta|, v_rel = v_i - v_j.
+  bool add(int i, int j, const double *delta, double r, const double *v_rel, double mi, double mj,
+           double e);
+  void clear() { contacts_.clear(); }
+  std::vector<Contact> &contacts() { return contacts_; }
+
+  // Number of contacts of each particle as seen here (for particles below 'n').
+  void count(int n, std::vector<double> &counts) const;
+  // Relaxation weights from the contact counts of both particles of each pair.
+  void set_weights(const std::vector<double> &counts);
+
+  // One sweep. v: velocities at the start of the step (3 per particle), dv: increments
+  // so far (3 per particle, read for all, written for indices < nowned), inv_mass per
+  // particle. Returns the largest violation of the targets before the sweep, relative
+  // to the pair's approach speed.
+  double sweep(const double *const *v, double *dv, const double *inv_mass, int nowned);
+
+  // Largest relative violation with the current increments (no update).
+  double residual(const double *const *v, const double *dv) const;
+
+ private:
+  double normal_velocity(const Contact &c, const double *const *v, const double *dv) const;
+  double violation(const Contact &c, double g) const;
+  std::vector<Contact> contacts_;
+};
+
+}    // namespace wetagg
+
+#endif

@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# README's test command: sets up what it needs (tools/bootstrap.sh), then runs the whole
+# test suite (ctest: unit, deck and regression tests) against each LAMMPS version.
+#
+#   tools/run_tests.sh [all|stable|newest] [extra ctest arguments]   (default: all)
+#
+# Fails if any test fails, is skipped or not run, or if no test ran at all.
+set -euo pipefail
+here=$(cd "$(dirname "$0")/.." && pwd)
+which=${1:-all}
+[ $# -gt 0 ] && shift
+case "$which" in all) flavours=(stable newest) ;; stable|newest) flavours=("$which") ;;
+  *) echo "ERROR: unknown LAMMPS flavour '$which' (use all, stable or newest)" >&2; exit 2 ;; esac
+
+status=0
+for fl in "${flavours[@]}"; do
+  "$here/tools/bootstrap.sh" "$fl"
+  echo "[tests] running ctest against LAMMPS ($fl)"
+  log="$here/build-$fl/ctest.log"
+  set +e
+  (cd "$here/build-$fl" && ctest -j "${WETAGG_JOBS:-2}" --output-on-failure "$@") 2>&1 | tee "$log"
+  rc=${PIPESTATUS[0]}
+  set -e
+  summary=$(grep -E "tests passed, [0-9]+ tests failed out of [0-9]+" "$log" | tail -n1 || true)
+  total=$(sed -nE 's/.*out of ([0-9]+).*/\1/p' <<<"$summary")
+  if [ "$rc" -ne 0 ]; then
+    echo "[tests] FAILED against LAMMPS ($fl): ctest exit code $rc"; status=1
+  elif [ -z "$total" ] || [ "$total" -eq 0 ]; then
+    echo "[tests] FAILED against LAMMPS ($fl): no test ran"; status=1
+  elif grep -qE "\*\*\*Skipped|Not Run|\*\*\*Disabled|tests skipped|SKIP" "$log"; then
+    echo "[tests] FAILED against LAMMPS ($fl): a test was skipped or not run"; status=1
+  else
+    echo "[tests] LAMMPS ($fl): all $total tests passed"
+  fi
+done
+exit $status
