@@ -75,22 +75,19 @@ void FixFlipGuard::post_integrate()
   const int nlocal = atom->nlocal;
   double **x = atom->x;
   double lamda[3];
-  bool moved = false;
   for (int i = 0; i < nlocal; ++i) {
     if (!(mask[i] & domain->deform_groupbit)) continue;
     for (int dim = 2; dim >= 1; --dim) {    // z first: crossing in z also shifts y
       if (dim == 2 && (domain->dimension == 2 || !domain->zperiodic)) continue;
       if (dim == 1 && !domain->yperiodic) continue;
       domain->x2lamda(x[i], lamda);
-      if (lamda[dim] < 0.0) {
+      if (lamda[dim] < 0.0)
         cross(i, dim, 1);
-        moved = true;
-      } else if (lamda[dim] >= 1.0) {
+      else if (lamda[dim] >= 1.0)
         cross(i, dim, -1);
-        moved = true;
-      }
     }
   }
-  // a flip rebuilds the lists on this step anyway; make sure of it when atoms moved
-  if (moved) next_reneighbor = update->ntimestep;
+  // a flip rebuilds the lists on this step anyway; make sure of it (on every rank: the
+  // decision to rebuild must be the same everywhere, and flip_due is)
+  next_reneighbor = update->ntimestep;
 }

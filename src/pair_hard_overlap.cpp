@@ -33,7 +33,7 @@ using namespace LAMMPS_NS;
 enum { NCOLL = 0, NFRESH, OVERLAP_SUM, NSWEEPS, NUNCONVERGED, NEXTRA };
 
 PairHardOverlap::PairHardOverlap(LAMMPS *lmp) :
-    Pair(lmp), restitution(nullptr), max_sweeps(100), tolerance(1e-8), comm_mode(COMM_COUNTS),
+    Pair(lmp), restitution(nullptr), rule(RULE_CONTACT), max_sweeps(100), tolerance(1e-8), comm_mode(COMM_COUNTS),
     sweeps_done(0), unconverged_steps(0)
 {
   comm_forward = 3;
@@ -73,19 +73,29 @@ void PairHardOverlap::settings(int narg, char **arg)
 {
   int iarg = 0;
   while (iarg < narg) {
+    const bool known = strcmp(arg[iarg], "sweeps") == 0 || strcmp(arg[iarg], "rule") == 0 ||
+        strcmp(arg[iarg], "tolerance") == 0;
+    if (!known)
+      error->all(FLERR, "Unknown pair style hard/overlap keyword '{}' (expected rule, sweeps or "
+                 "tolerance)", arg[iarg]);
     if (iarg + 2 > narg)
       error->all(FLERR, "Pair style hard/overlap keyword '{}' needs a value", arg[iarg]);
     if (strcmp(arg[iarg], "sweeps") == 0) {
       max_sweeps = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
       if (max_sweeps < 1)
         error->all(FLERR, "Pair style hard/overlap sweeps {} must be at least 1", arg[iarg + 1]);
+    } else if (strcmp(arg[iarg], "rule") == 0) {
+      if (strcmp(arg[iarg + 1], "contact") == 0)
+        rule = RULE_CONTACT;
+      else if (strcmp(arg[iarg + 1], "overlap") == 0)
+        rule = RULE_OVERLAP;
+      else
+        error->all(FLERR, "Pair style hard/overlap rule '{}' is not 'contact' or 'overlap'",
+                   arg[iarg + 1]);
     } else if (strcmp(arg[iarg], "tolerance") == 0) {
       tolerance = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
       if (!(tolerance > 0.0 && tolerance < 1.0))
         error->all(FLERR, "Pair style hard/overlap tolerance {} must lie in (0,1)", arg[iarg + 1]);
-    } else {
-      error->all(FLERR, "Unknown pair style hard/overlap keyword '{}' (expected sweeps or tolerance)",
-                 arg[iarg]);
     }
     iarg += 2;
   }
@@ -232,13 +242,23 @@ void PairHardOverlap::compute(int eflag, int vflag)
       if (c.rsq >= c.contact * c.contact || c.rsq == 0.0) continue;
       for (int k = 0; k < 3; ++k) c.dv[k] = v[i][k] - v[j][k];
       const double r = sqrt(c.rsq);
-      if (!solver.add(i, j, c.delta, r, c.dv, rmass[i], rmass[j], restitution[type[i]][type[j]]))
-        continue;
+      const wetagg::ContactTiming timing = wetagg::contact_timing(c, dt);
+      // rule contact: a fresh collision acts with the normal and centre distance of the
+      // moment of contact; rule overlap (Hopkins & Louge as published): at the overlap
+      bool added;
+      if (rule == RULE_CONTACT && timing.fresh) {
+        added = solver.add(i, j, timing.normal, c.contact, timing.since, c.dv, rmass[i], rmass[j],
+                           restitution[type[i]][type[j]]);
+      } else {
+        const double n[3] = {c.delta[0] / r, c.delta[1] / r, c.delta[2] / r};
+        added = solver.add(i, j, n, r, 0.0, c.dv, rmass[i], rmass[j], restitution[type[i]][type[j]]);
+      }
+      if (!added) continue;
       // a pair with a ghost is seen on two ranks (or from both periodic images): each
       // sighting counts one half
       const double w = j < nlocal ? 1.0 : 0.5;
       last_step.collisions += w;
-      if (wetagg::fresh_contact(c, dt)) {
+      if (timing.fresh) {
         const double overlap = (c.contact - r) / c.contact;
         last_step.fresh += w;
         last_step.overlap_sum += w * overlap;
@@ -280,14 +300,22 @@ void PairHardOverlap::compute(int eflag, int vflag)
   for (int i = 0; i < nlocal; ++i)
     for (int k = 0; k < 3; ++k) v[i][k] += dv[3 * i + k];
 
-  // 4. collisional stress: each impulse spread over the step acts as a force P n / dt
+  // 4. rule contact: since a fresh collision happened at contact, the particles have
+  // been moving apart with their new velocities for the rest of the step
+  if (rule == RULE_CONTACT) {
+    dx.assign(3 * static_cast<size_t>(nlocal), 0.0);
+    solver.displacements(dx.data(), inv_mass.data(), nlocal);
+    for (int i = 0; i < nlocal; ++i)
+      for (int k = 0; k < 3; ++k) x[i][k] += dx[3 * i + k];
+  }
+
+  // 5. collisional stress: each impulse spread over the step acts as a force P n / dt
+  // between centres 'arm' apart
   if (evflag)
     for (const auto &ct : solver.contacts()) {
       if (ct.impulse <= 0.0) continue;
-      const int i = ct.i, j = ct.j;
-      const double delx = x[i][0] - x[j][0], dely = x[i][1] - x[j][1], delz = x[i][2] - x[j][2];
-      const double r = sqrt(delx * delx + dely * dely + delz * delz);
-      ev_tally(i, j, nlocal, 0, 0.0, 0.0, ct.impulse / (r * dt), delx, dely, delz);
+      ev_tally(ct.i, ct.j, nlocal, 0, 0.0, 0.0, ct.impulse / (ct.arm * dt), ct.arm * ct.n[0],
+               ct.arm * ct.n[1], ct.arm * ct.n[2]);
     }
 
   pvector[NCOLL] = last_step.collisions;

@@ -43,6 +43,7 @@ class PairHardOverlap : public Pair {
  protected:
   double **restitution;             // e[I][J]
   std::vector<double> maxrad;       // largest radius of each type, for the cutoffs
+  enum { RULE_CONTACT, RULE_OVERLAP } rule;    // where a fresh collision acts
   int max_sweeps;                   // limit of solver sweeps per step
   double tolerance;                 // relative violation of the restitution targets accepted
   enum { COMM_COUNTS, COMM_INCREMENTS } comm_mode;
@@ -52,6 +53,7 @@ class PairHardOverlap : public Pair {
   std::vector<double> dv;           // velocity increments in a step, 3 per owned+ghost atom
   std::vector<double> counts;       // contacts per owned+ghost atom in a step
   std::vector<double> inv_mass;
+  std::vector<double> dx;           // position corrections of owned atoms (rule contact)
   wetagg::OverlapStats last_step;
 
   void allocate();

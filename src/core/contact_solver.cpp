@@ -5,13 +5,15 @@
 
 namespace wetagg {
 
-bool ContactSolver::add(int i, int j, const double *delta, double r, const double *v_rel,
-                        double mi, double mj, double e)
+bool ContactSolver::add(int i, int j, const double *n, double arm, double since,
+                        const double *v_rel, double mi, double mj, double e)
 {
   Contact c;
   c.i = i;
   c.j = j;
-  for (int k = 0; k < 3; ++k) c.n[k] = delta[k] / r;
+  c.arm = arm;
+  c.since = since;
+  for (int k = 0; k < 3; ++k) c.n[k] = n[k];
   c.g0 = v_rel[0] * c.n[0] + v_rel[1] * c.n[1] + v_rel[2] * c.n[2];
   if (c.g0 >= 0.0) return false;
   c.mu = mi * mj / (mi + mj);
@@ -84,6 +86,18 @@ double ContactSolver::residual(const double *const *v, const double *dv) const
   double worst = 0.0;
   for (const Contact &c : contacts_) worst = std::max(worst, violation(c, normal_velocity(c, v, dv)));
   return worst;
+}
+
+void ContactSolver::displacements(double *dx, const double *inv_mass, int nowned) const
+{
+  for (const Contact &c : contacts_) {
+    if (c.since <= 0.0 || c.impulse <= 0.0) continue;
+    for (int d = 0; d < 3; ++d) {
+      const double p = c.impulse * c.n[d] * c.since;
+      if (c.i < nowned) dx[3 * c.i + d] += p * inv_mass[c.i];
+      if (c.j < nowned) dx[3 * c.j + d] -= p * inv_mass[c.j];
+    }
+  }
 }
 
 }    // namespace wetagg

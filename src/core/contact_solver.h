@@ -29,7 +29,9 @@ namespace wetagg {
 
 struct Contact {
   int i, j;           // particle indices
-  double n[3];        // unit normal from j to i
+  double n[3];        // unit normal from j to i (at the moment of contact)
+  double arm;         // centre distance at which the impulse acts (virial)
+  double since;       // time since contact within the step (0: persistent contact)
   double mu;          // reduced mass
   double target;      // required normal relative velocity after the step (>= 0)
   double weight;      // relaxation w_k, set by ContactSolver::set_weights
@@ -39,10 +41,10 @@ struct Contact {
 
 class ContactSolver {
  public:
-  // Adds pair (i, j) if it approaches (g0 < 0); returns whether it was added.
-  // delta = x_i - x_j, r = |delta|, v_rel = v_i - v_j.
-  bool add(int i, int j, const double *delta, double r, const double *v_rel, double mi, double mj,
-           double e);
+  // Adds pair (i, j) if it approaches along the unit normal n (from j to i); returns
+  // whether it was added. v_rel = v_i - v_j; arm and since as in Contact.
+  bool add(int i, int j, const double *n, double arm, double since, const double *v_rel, double mi,
+           double mj, double e);
   void clear() { contacts_.clear(); }
   std::vector<Contact> &contacts() { return contacts_; }
 
@@ -59,6 +61,12 @@ class ContactSolver {
 
   // Largest relative violation with the current increments (no update).
   double residual(const double *const *v, const double *dv) const;
+
+  // Position corrections that make each fresh collision act at its moment of contact:
+  // the velocity change of pair k has acted for its time 'since', so particle i moves
+  // by P_k n_k since_k / m_i (exact for a binary collision with straight-line motion).
+  // Added to dx (3 per particle) for indices < nowned.
+  void displacements(double *dx, const double *inv_mass, int nowned) const;
 
  private:
   double normal_velocity(const Contact &c, const double *const *v, const double *dv) const;

@@ -26,12 +26,26 @@ CollisionOutcome hard_collision(const PairContact &c, double mi, double mj, doub
 
 bool fresh_contact(const PairContact &c, double dt)
 {
-  double before_sq = 0.0;
-  for (int k = 0; k < 3; ++k) {
-    const double d = c.delta[k] - c.dv[k] * dt;
-    before_sq += d * d;
-  }
-  return before_sq >= c.contact * c.contact;
+  if (c.rsq >= c.contact * c.contact) return false;
+  return contact_timing(c, dt).fresh;
+}
+
+ContactTiming contact_timing(const PairContact &c, double dt)
+{
+  ContactTiming t{false, 0.0, {0.0, 0.0, 0.0}};
+  const double r = std::sqrt(c.rsq);
+  for (int k = 0; k < 3; ++k) t.normal[k] = c.delta[k] / r;
+  // |delta - g s| = contact: a s^2 - 2 b s + (r^2 - contact^2) = 0, positive root
+  const double a = c.dv[0] * c.dv[0] + c.dv[1] * c.dv[1] + c.dv[2] * c.dv[2];
+  const double b = c.delta[0] * c.dv[0] + c.delta[1] * c.dv[1] + c.delta[2] * c.dv[2];
+  const double q = c.rsq - c.contact * c.contact;    // < 0 while overlapping
+  if (a <= 0.0 || q >= 0.0) return t;
+  const double s = (b + std::sqrt(b * b - a * q)) / a;
+  if (!(s <= dt)) return t;
+  t.fresh = true;
+  t.since = s;
+  for (int k = 0; k < 3; ++k) t.normal[k] = (c.delta[k] - c.dv[k] * s) / c.contact;
+  return t;
 }
 
 }    // namespace wetagg

@@ -28,6 +28,16 @@ struct CollisionOutcome {
 // Binary outcome for masses mi, mj and restitution e (0 <= e <= 1).
 CollisionOutcome hard_collision(const PairContact &c, double mi, double mj, double e);
 
+// When, within the last step of length dt, the overlapping pair first touched, found by
+// moving it back ballistically with its pre-collision relative velocity. A pair that was
+// already overlapping at the start of the step (a persistent contact) is not fresh.
+struct ContactTiming {
+  bool fresh;          // surfaces met during the step
+  double since;        // time from that contact to now (0 if not fresh)
+  double normal[3];    // unit normal from j to i at contact (now, if not fresh)
+};
+ContactTiming contact_timing(const PairContact &c, double dt);
+
 // True if the pair was not yet in contact at the start of the step of length dt,
 // judged by moving it back ballistically with its pre-collision relative velocity.
 // Persistent contacts (e = 0 pairs that stay overlapped) are thereby kept out of

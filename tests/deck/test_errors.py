@@ -33,8 +33,18 @@ fix 1 all nve
 """
 
 
-expect_error("pair_style with an argument", with_pair("pair_style hard/overlap 2.5\npair_coeff * * 0.5"),
-             "takes no arguments")
+expect_error("pair_style with a stray argument", with_pair("pair_style hard/overlap 2.5\npair_coeff * * 0.5"),
+             "Unknown pair style hard/overlap keyword '2.5'")
+expect_error("pair_style keyword without value", with_pair("pair_style hard/overlap sweeps\npair_coeff * * 0.5"),
+             "keyword 'sweeps' needs a value")
+expect_error("pair_style unknown rule", with_pair("pair_style hard/overlap rule sticky\npair_coeff * * 0.5"),
+             "rule 'sticky' is not 'contact' or 'overlap'")
+expect_error("pair_style sweeps below 1", with_pair("pair_style hard/overlap sweeps 0\npair_coeff * * 0.5"),
+             "sweeps 0 must be at least 1")
+expect_error("pair_style tolerance out of range", with_pair("pair_style hard/overlap tolerance 2\npair_coeff * * 0.5"),
+             "tolerance 2 must lie in (0,1)")
+expect_error("pair_style non-numeric sweeps", with_pair("pair_style hard/overlap sweeps many\npair_coeff * * 0.5"),
+             "many")
 expect_error("pair_coeff with too few arguments", with_pair("pair_style hard/overlap\npair_coeff 1 1"),
              "expects 'I J e'")
 expect_error("pair_coeff with too many arguments", with_pair("pair_style hard/overlap\npair_coeff 1 1 0.5 0.1"),

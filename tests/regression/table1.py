@@ -33,14 +33,14 @@ def g0(nu):
     return (1 - 7 * nu / 16) / (1 - nu) ** 2
 
 
-def simulate(nu, f, strain, discard, seed):
+def simulate(nu, f, strain, discard, seed, rule):
     with open(os.path.join(SOURCE, "examples", "hopkins-louge", "in.hopkins-louge")) as fh:
         deck = fh.read()
-    tag = f"t1_nu{nu}_f{f}"
+    tag = f"t1_{rule}_nu{nu}_f{f}"
     wd = os.path.join(os.getcwd(), tag)
     os.makedirs(wd, exist_ok=True)
     rc, out, _ = run_lmp(deck, variables={"nu": nu, "e": E, "Ld": 83, "f": f, "strain": strain,
-                                          "seed": seed, "out": tag}, workdir=wd, timeout=3000)
+                                          "seed": seed, "out": tag, "rule": rule}, workdir=wd, timeout=3000)
     if rc != 0:
         print(out[-3000:])
         raise RuntimeError(f"run {tag} failed with exit code {rc}")
@@ -61,12 +61,14 @@ def main():
     ap.add_argument("--discard", type=float, default=20.0)
     ap.add_argument("--seed", type=int, default=4928459)
     ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--rule", default="contact", choices=("contact", "overlap"))
+    ap.add_argument("--report-only", action="store_true", help="print the table, assert nothing")
     ap.add_argument("--write-doc", default="")
     args = ap.parse_args()
 
     jobs = [(nu, 0.02) for nu in (0.3, 0.5, 0.6)] + [(0.5, 0.01)]
     with cf.ThreadPoolExecutor(args.jobs) as pool:
-        futs = {j: pool.submit(simulate, j[0], j[1], args.strain, args.discard, args.seed) for j in jobs}
+        futs = {j: pool.submit(simulate, j[0], j[1], args.strain, args.discard, args.seed, args.rule) for j in jobs}
         res = {j: f.result() for j, f in futs.items()}
 
     c = Checks()
@@ -104,12 +106,16 @@ def main():
     if args.write_doc:
         with open(args.write_doc) as fh:
             doc = fh.read()
-        begin, end = "<!-- table1:begin -->", "<!-- table1:end -->"
+        begin, end = f"<!-- table1-{args.rule}:begin -->", f"<!-- table1-{args.rule}:end -->"
         head, rest = doc.split(begin)
         _, tail = rest.split(end)
-        settings = f"Strain {args.strain:g} per run, first {args.discard:g} discarded, seed {args.seed}.\n\n"
+        settings = (f"Rule {args.rule}; strain {args.strain:g} per run, first {args.discard:g} discarded, "
+                    f"seed {args.seed}. Measured by `tests/regression/table1.py --rule {args.rule}`.\n\n")
         with open(args.write_doc, "w") as fh:
             fh.write(head + begin + "\n" + settings + report + end + tail)
+    if args.report_only:
+        print(f"report only: {c.failed} of {c.failed + c.passed} checks would fail")
+        return
     c.finish()
 
 
