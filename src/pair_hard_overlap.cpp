@@ -33,7 +33,7 @@ using namespace LAMMPS_NS;
 enum { NCOLL = 0, NFRESH, OVERLAP_SUM, NSWEEPS, NUNCONVERGED, NEXTRA };
 
 PairHardOverlap::PairHardOverlap(LAMMPS *lmp) :
-    Pair(lmp), restitution(nullptr), rule(RULE_CONTACT), max_sweeps(100), tolerance(1e-8), comm_mode(COMM_COUNTS),
+    Pair(lmp), restitution(nullptr), rule(RULE_CONTACT), max_sweeps(100), tolerance(1e-6), comm_mode(COMM_COUNTS),
     sweeps_done(0), unconverged_steps(0)
 {
   comm_forward = 3;
@@ -267,21 +267,18 @@ void PairHardOverlap::compute(int eflag, int vflag)
     }
   }
 
-  // 2. contact counts of owned atoms, shared with their ghosts, set the relaxation
-  solver.count(nall, counts);
+  // 2. coupling sums of owned atoms, shared with their ghosts, set the relaxation
+  inv_mass.resize(nall);
+  for (int i = 0; i < nall; ++i) inv_mass[i] = 1.0 / rmass[i];
+  solver.coupling(nall, counts);
   comm_mode = COMM_COUNTS;
   wetagg::compat::forward_comm(comm, this);
-  solver.set_weights(counts);
-  int multi_local = 0;
-  for (const auto &ct : solver.contacts())
-    if (ct.weight < 1.0) multi_local = 1;
+  const int multi_local = solver.set_weights(counts, inv_mass.data()) ? 1 : 0;
   int multi = 0;
   MPI_Allreduce(&multi_local, &multi, 1, MPI_INT, MPI_MAX, world);
 
   // 3. sweeps until every target is met (one suffices when all contacts are binary)
   dv.assign(3 * static_cast<size_t>(nall), 0.0);
-  inv_mass.resize(nall);
-  for (int i = 0; i < nall; ++i) inv_mass[i] = 1.0 / rmass[i];
   solver.sweep(v, dv.data(), inv_mass.data(), nlocal);
   sweeps_done = 1;
   double worst = 0.0;

@@ -51,7 +51,7 @@ class PairHardOverlap : public Pair {
   bigint unconverged_steps;         // steps that hit max_sweeps
   wetagg::ContactSolver solver;
   std::vector<double> dv;           // velocity increments in a step, 3 per owned+ghost atom
-  std::vector<double> counts;       // contacts per owned+ghost atom in a step
+  std::vector<double> counts;       // coupling sums per owned+ghost atom in a step
   std::vector<double> inv_mass;
   std::vector<double> dx;           // position corrections of owned atoms (rule contact)
   wetagg::OverlapStats last_step;

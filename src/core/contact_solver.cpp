@@ -24,20 +24,29 @@ bool ContactSolver::add(int i, int j, const double *n, double arm, double since,
   return true;
 }
 
-void ContactSolver::count(int n, std::vector<double> &counts) const
+void ContactSolver::coupling(int n, std::vector<double> &sums) const
 {
-  counts.assign(n, 0.0);
+  sums.assign(n, 0.0);
   for (const Contact &c : contacts_) {
-    if (c.i < n) counts[c.i] += 1.0;
-    if (c.j < n) counts[c.j] += 1.0;
+    const double root = std::sqrt(c.mu);
+    if (c.i < n) sums[c.i] += root;
+    if (c.j < n) sums[c.j] += root;
   }
 }
 
-void ContactSolver::set_weights(const std::vector<double> &counts)
+bool ContactSolver::set_weights(const std::vector<double> &sums, const double *inv_mass)
 {
-  // Gershgorin bound of the Delassus operator scaled by its diagonal: the relaxed
-  // Jacobi iteration contracts for every mass ratio
-  for (Contact &c : contacts_) c.weight = 1.0 / std::max(1.0, counts[c.i] + counts[c.j] - 1.0);
+  // D - A diagonally dominant for the diagonal D = diag(1/w): the preconditioned
+  // (Richardson) iteration contracts for every mass ratio and contact geometry
+  bool multi = false;
+  for (Contact &c : contacts_) {
+    const double root = std::sqrt(c.mu);
+    const double others_i = std::max(0.0, sums[c.i] - root), others_j = std::max(0.0, sums[c.j] - root);
+    const double bound = 1.0 + root * (others_i * inv_mass[c.i] + others_j * inv_mass[c.j]);
+    c.weight = 1.0 / bound;
+    if (others_i > 1e-12 * root || others_j > 1e-12 * root) multi = true;
+  }
+  return multi;
 }
 
 double ContactSolver::normal_velocity(const Contact &c, const double *const *v, const double *dv) const

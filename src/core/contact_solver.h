@@ -8,9 +8,11 @@
    meet every target simultaneously (where a target can be met with a push), by
    projected, relaxed Jacobi sweeps:
 
-       P_k <- max(0, P_k + w_k mu_k (target_k - g_k')),  w_k = 1/(n_i + n_j - 1),
+       P_k <- max(0, P_k + w_k mu_k (target_k - g_k')),
 
-   n_i being the number of such pairs of particle i. For an isolated pair w = 1 and one
+   with w_k the inverse of a Gershgorin bound of row k of the scaled Delassus operator,
+   1/w_k = 1 + sqrt(mu_k) [(S_i - sqrt(mu_k))/m_i + (S_j - sqrt(mu_k))/m_j], S_i the sum
+   of sqrt(mu_l) over the pairs l of particle i. For an isolated pair w = 1 and one
    sweep gives the exact binary outcome. At convergence the kinetic energy changes by
    sum_k P_k (g_k + g_k')/2 = -sum_k P_k (1 - e_k) |g_k| / 2: exactly conserved at e = 1,
    never created otherwise. Each sweep uses only the velocities at its start, so the
@@ -48,10 +50,11 @@ class ContactSolver {
   void clear() { contacts_.clear(); }
   std::vector<Contact> &contacts() { return contacts_; }
 
-  // Number of contacts of each particle as seen here (for particles below 'n').
-  void count(int n, std::vector<double> &counts) const;
-  // Relaxation weights from the contact counts of both particles of each pair.
-  void set_weights(const std::vector<double> &counts);
+  // Per particle (below 'n') the sum S_i of sqrt(mu) over its contacts seen here.
+  void coupling(int n, std::vector<double> &sums) const;
+  // Relaxation weights from those sums of both particles of each pair; inv_mass per
+  // particle. Returns whether any particle sits in more than one contact.
+  bool set_weights(const std::vector<double> &sums, const double *inv_mass);
 
   // One sweep. v: velocities at the start of the step (3 per particle), dv: increments
   // so far (3 per particle, read for all, written for indices < nowned), inv_mass per

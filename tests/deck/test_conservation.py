@@ -29,4 +29,15 @@ for dim, nx, ny in ((2, 24, 24), (3, 8, 8)):
             c.check(ncoll > natoms and drift < 1e-11 * natoms and ke_lost,
                     f"{dim}D newton {newton} {np_} ranks: {ncoll:.0f} collisions in {len(rows)} steps, "
                     f"max momentum drift {drift:.2e}, energy {rows[0]['KinEng']:.4f} -> {rows[-1]['KinEng']:.4f}")
+# elastic collisions: the simultaneous solver conserves kinetic energy (binary and multiple
+# contacts alike, to the solver tolerance 1e-6 per step); a dense gas has many multiple
+# contacts per step
+for np_ in (1, 2):
+    deck = gas_deck(nx=24, ny=24, spacing=1.03, deform=False, e="1.0", temp=1.0, dt=0.01, run=run)
+    out, _ = run_ok(deck, nprocs=np_)
+    rows = thermo(out)
+    ke0 = rows[0]["KinEng"]
+    worst = max(abs(r["KinEng"] - ke0) for r in rows) / ke0
+    c.check(worst < 1e-5 and sum(r["c_coll[1]"] for r in rows) > 1000,
+            f"e = 1, {np_} ranks: kinetic energy constant to {worst:.1e} relative over {len(rows)} steps")
 c.finish()

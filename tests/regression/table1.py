@@ -57,7 +57,7 @@ def pct(a, b):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("--strain", type=float, default=float(os.environ.get("WETAGG_T1_STRAIN", 80)))
+    ap.add_argument("--strain", type=float, default=float(os.environ.get("WETAGG_T1_STRAIN", 200)))
     ap.add_argument("--discard", type=float, default=20.0)
     ap.add_argument("--seed", type=int, default=4928459)
     ap.add_argument("--jobs", type=int, default=2)

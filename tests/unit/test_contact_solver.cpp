@@ -54,13 +54,12 @@ int resolve(System &s, double e, double dt, bool contact_rule, int max_sweeps = 
         solver.add(i, j, nrm, r, 0.0, c.dv, s.m[i], s.m[j], e);
       }
     }
-  std::vector<double> counts;
-  solver.count(s.n(), counts);
-  solver.set_weights(counts);
+  std::vector<double> sums, dv(3 * s.n(), 0.0), inv(s.n());
+  for (int i = 0; i < s.n(); ++i) inv[i] = 1.0 / s.m[i];
+  solver.coupling(s.n(), sums);
+  solver.set_weights(sums, inv.data());
   std::vector<const double *> vp(s.n());
   for (int i = 0; i < s.n(); ++i) vp[i] = &s.v[3 * i];
-  std::vector<double> dv(3 * s.n(), 0.0), inv(s.n());
-  for (int i = 0; i < s.n(); ++i) inv[i] = 1.0 / s.m[i];
   int sweeps = 0;
   do {
     solver.sweep(vp.data(), dv.data(), inv.data(), s.n());
