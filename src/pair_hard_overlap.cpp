@@ -289,7 +289,7 @@ void PairHardOverlap::compute(int eflag, int vflag)
       const double local = solver.residual(v, dv.data());
       MPI_Allreduce(&local, &worst, 1, MPI_DOUBLE, MPI_MAX, world);
       if (worst <= tolerance || sweeps_done >= max_sweeps) break;
-      solver.sweep(v, dv.data(), inv_mass.data(), nlocal);
+      solver.sweep(v, dv.data(), inv_mass.data(), nlocal, true);
       ++sweeps_done;
     }
     if (worst > tolerance) ++unconverged_steps;

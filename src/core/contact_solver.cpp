@@ -38,62 +38,64 @@ bool ContactSolver::set_weights(const std::vector<double> &sums, const double *i
 {
   // D - A diagonally dominant for the diagonal D = diag(1/w): the preconditioned
   // (Richardson) iteration contracts for every mass ratio and contact geometry
-  bool multi = false;
-  for (Contact &c : contacts_) {
+  coupled_.clear();
+  for (std::size_t k = 0; k < contacts_.size(); ++k) {
+    Contact &c = contacts_[k];
     const double root = std::sqrt(c.mu);
     const double others_i = std::max(0.0, sums[c.i] - root), others_j = std::max(0.0, sums[c.j] - root);
     const double bound = 1.0 + root * (others_i * inv_mass[c.i] + others_j * inv_mass[c.j]);
     c.weight = 1.0 / bound;
-    if (others_i > 1e-12 * root || others_j > 1e-12 * root) multi = true;
+    if (others_i > 1e-12 * root || others_j > 1e-12 * root) coupled_.push_back(static_cast<int>(k));
   }
-  return multi;
+  return !coupled_.empty();
 }
 
-double ContactSolver::normal_velocity(const Contact &c, const double *const *v, const double *dv) const
+inline double ContactSolver::normal_velocity(const Contact &c, const double *const *v,
+                                             const double *dv) const
 {
-  double g = 0.0;
-  for (int k = 0; k < 3; ++k)
-    g += (v[c.i][k] + dv[3 * c.i + k] - v[c.j][k] - dv[3 * c.j + k]) * c.n[k];
-  return g;
+  const double *vi = v[c.i], *vj = v[c.j], *di = dv + 3 * c.i, *dj = dv + 3 * c.j;
+  return (vi[0] + di[0] - vj[0] - dj[0]) * c.n[0] + (vi[1] + di[1] - vj[1] - dj[1]) * c.n[1] +
+      (vi[2] + di[2] - vj[2] - dj[2]) * c.n[2];
 }
 
-double ContactSolver::violation(const Contact &c, double g) const
+inline double ContactSolver::violation(const Contact &c, double g) const
 {
   // target met exactly while pushing, or exceeded without a push
   const double miss = c.impulse > 0.0 ? std::fabs(g - c.target) : std::max(0.0, c.target - g);
   return miss / -c.g0;
 }
 
-double ContactSolver::sweep(const double *const *v, double *dv, const double *inv_mass, int nowned)
+void ContactSolver::sweep(const double *const *v, double *dv, const double *inv_mass, int nowned,
+                          bool coupled_only)
 {
   // all corrections from the same velocities, applied afterwards (Jacobi)
-  static thread_local std::vector<double> change;
-  change.resize(contacts_.size());
-  double worst = 0.0;
-  for (std::size_t k = 0; k < contacts_.size(); ++k) {
-    Contact &c = contacts_[k];
+  const std::size_t n = coupled_only ? coupled_.size() : contacts_.size();
+  change_.resize(n);
+  for (std::size_t q = 0; q < n; ++q) {
+    Contact &c = contacts_[coupled_only ? coupled_[q] : q];
     const double g = normal_velocity(c, v, dv);
-    worst = std::max(worst, violation(c, g));
     const double updated = std::max(0.0, c.impulse + c.weight * c.mu * (c.target - g));
-    change[k] = updated - c.impulse;
+    change_[q] = updated - c.impulse;
     c.impulse = updated;
   }
-  for (std::size_t k = 0; k < contacts_.size(); ++k) {
-    const Contact &c = contacts_[k];
-    if (change[k] == 0.0) continue;
-    for (int d = 0; d < 3; ++d) {
-      const double p = change[k] * c.n[d];
-      if (c.i < nowned) dv[3 * c.i + d] += p * inv_mass[c.i];
-      if (c.j < nowned) dv[3 * c.j + d] -= p * inv_mass[c.j];
-    }
+  for (std::size_t q = 0; q < n; ++q) {
+    if (change_[q] == 0.0) continue;
+    const Contact &c = contacts_[coupled_only ? coupled_[q] : q];
+    const double pi = change_[q] * inv_mass[c.i], pj = change_[q] * inv_mass[c.j];
+    if (c.i < nowned)
+      for (int d = 0; d < 3; ++d) dv[3 * c.i + d] += pi * c.n[d];
+    if (c.j < nowned)
+      for (int d = 0; d < 3; ++d) dv[3 * c.j + d] -= pj * c.n[d];
   }
-  return worst;
 }
 
 double ContactSolver::residual(const double *const *v, const double *dv) const
 {
   double worst = 0.0;
-  for (const Contact &c : contacts_) worst = std::max(worst, violation(c, normal_velocity(c, v, dv)));
+  for (int k : coupled_) {
+    const Contact &c = contacts_[k];
+    worst = std::max(worst, violation(c, normal_velocity(c, v, dv)));
+  }
   return worst;
 }
 

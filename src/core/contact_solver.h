@@ -58,11 +58,13 @@ class ContactSolver {
 
   // One sweep. v: velocities at the start of the step (3 per particle), dv: increments
   // so far (3 per particle, read for all, written for indices < nowned), inv_mass per
-  // particle. Returns the largest violation of the targets before the sweep, relative
-  // to the pair's approach speed.
-  double sweep(const double *const *v, double *dv, const double *inv_mass, int nowned);
+  // particle. The first sweep must visit all pairs; after it an isolated pair has its
+  // exact binary outcome, so later sweeps may visit only the coupled ones (coupled_only).
+  void sweep(const double *const *v, double *dv, const double *inv_mass, int nowned,
+             bool coupled_only = false);
 
-  // Largest relative violation with the current increments (no update).
+  // Largest violation of the targets, relative to each pair's approach speed, with the
+  // current increments, over the coupled pairs (isolated ones are exact after one sweep).
   double residual(const double *const *v, const double *dv) const;
 
   // Position corrections that make each fresh collision act at its moment of contact:
@@ -75,6 +77,8 @@ class ContactSolver {
   double normal_velocity(const Contact &c, const double *const *v, const double *dv) const;
   double violation(const Contact &c, double g) const;
   std::vector<Contact> contacts_;
+  std::vector<int> coupled_;        // pairs sharing a particle with another pair
+  std::vector<double> change_;      // impulse changes of one sweep
 };
 
 }    // namespace wetagg

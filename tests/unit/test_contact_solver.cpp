@@ -61,10 +61,12 @@ int resolve(System &s, double e, double dt, bool contact_rule, int max_sweeps = 
   std::vector<const double *> vp(s.n());
   for (int i = 0; i < s.n(); ++i) vp[i] = &s.v[3 * i];
   int sweeps = 0;
-  do {
-    solver.sweep(vp.data(), dv.data(), inv.data(), s.n());
+  solver.sweep(vp.data(), dv.data(), inv.data(), s.n());
+  ++sweeps;
+  while (solver.residual(vp.data(), dv.data()) > 1e-12 && sweeps < max_sweeps) {
+    solver.sweep(vp.data(), dv.data(), inv.data(), s.n(), true);
     ++sweeps;
-  } while (solver.residual(vp.data(), dv.data()) > 1e-12 && sweeps < max_sweeps);
+  }
   std::vector<double> dx(3 * s.n(), 0.0);
   if (contact_rule) solver.displacements(dx.data(), inv.data(), s.n());
   for (int q = 0; q < 3 * s.n(); ++q) {

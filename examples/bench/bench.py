@@ -1,0 +1,153 @@
+#!/usr/bin/env python3
+"""Benchmark (a report, not a test): the paper's granular phase, 10,000 disks at nu = 0.65,
+e = 0.5, sheared for 100 strain units with pair_style hard/overlap (f = 0.02), against
+stock LAMMPS soft spheres (pair gran/hooke) tuned to the same restitution and a 2 %
+maximum overlap, in the same invocation, one core each.
+
+  python3 examples/bench/bench.py [--repeats 3] [--gran-strain 2] [--write-doc doc/performance.md]
+
+Soft-sphere parameters (linear spring-dashpot, meff = m/2, F = kn delta - meff gn v_n):
+  zeta  = -ln e / sqrt(pi^2 + ln^2 e)                 damping ratio for restitution e
+  v_ref = 2 sqrt(T)                                   rms normal impact speed of a 2D
+                                                      Maxwellian at the hard-disk run's T
+  kn    = meff (v_ref phi / (0.02 d))^2,  phi = exp(-zeta/sqrt(1-zeta^2) atan(sqrt(1-zeta^2)/zeta))
+                                                      so a v_ref impact overlaps 2 % at most
+  gn    = 2 zeta sqrt(kn/meff),  dt = t_c/50,  t_c = pi / (sqrt(kn/meff) sqrt(1-zeta^2))
+The soft run starts from the hard run's final steady state and is timed over a few strain
+units; costs are compared per unit strain.
+"""
+import argparse
+import math
+import os
+import re
+import statistics
+import subprocess
+import sys
+import time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+SOURCE = os.path.dirname(os.path.dirname(HERE))
+sys.path.insert(0, os.path.join(SOURCE, "examples", "hopkins-louge"))
+from analyze import NAMES, mean_stresses  # noqa: E402
+
+CACHE = os.environ.get("WETAGG_CACHE", os.path.expanduser("~/.cache/wetagg"))
+LMP = os.environ.get("WETAGG_LMP", os.path.join(CACHE, "build-stable", "lmp"))
+PLUGIN = os.environ.get("WETAGG_PLUGIN", os.path.join(SOURCE, "build-stable", "wetaggplugin.so"))
+N, NU, E, F = 10000, 0.65, 0.5, 0.02
+
+
+def run(args, cwd):
+    t0 = time.perf_counter()
+    proc = subprocess.run(args, cwd=cwd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    wall = time.perf_counter() - t0
+    if proc.returncode != 0:
+        sys.exit(proc.stdout[-3000:] + f"\nrun failed: {' '.join(args)}")
+    return wall, proc.stdout
+
+
+def loop_steps(out):
+    return sum(int(m.group(1)) for m in re.finditer(r"^Loop time of \S+ on \d+ procs for (\d+) steps", out, re.M))
+
+
+def hard_run(wd, strain, final):
+    ld = math.sqrt(N * math.pi / 4 / NU)
+    wall, out = run([LMP, "-in", os.path.join(SOURCE, "examples", "hopkins-louge", "in.hopkins-louge"),
+                     "-log", "none", "-var", "plugin", PLUGIN, "-var", "nu", str(NU), "-var", "e", str(E),
+                     "-var", "Ld", f"{ld:.6f}", "-var", "f", str(F), "-var", "strain", str(strain),
+                     "-var", "out", "hard", "-var", "save", "1" if final else "0", "-var", "final", "steady.data"], wd)
+    steps = loop_steps(out)
+    coll = 0.0
+    # collisions per step of each chunk times that chunk's steps
+    chunks = re.findall(r"^Loop time of \S+ on \d+ procs for (\d+) steps", out, re.M)
+    cps = [float(x) for x in re.findall(r"collisions_per_step (\S+)", out)]
+    for n, c in zip(chunks[1:], cps):
+        coll += int(n) * c
+    temps = [float(l.split()[3]) for l in out.splitlines()
+             if re.match(r"^\s+\d+\s+\S+\s+\S+\s+\S+\s", l) and len(l.split()) == 10]
+    return wall, steps, coll, temps, out
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--strain", type=float, default=100)
+    ap.add_argument("--gran-strain", type=float, default=2.0)
+    ap.add_argument("--workdir", default=os.path.join(os.getcwd(), "bench-run"))
+    ap.add_argument("--write-doc", default="")
+    a = ap.parse_args()
+    os.makedirs(a.workdir, exist_ok=True)
+
+    hard = [hard_run(a.workdir, a.strain, k == 0) for k in range(a.repeats)]
+    walls = [h[0] for h in hard]
+    steps, coll = hard[0][1], hard[0][2]
+    temps = hard[0][3]
+    tail = temps[len(temps) // 5:]
+    T = statistics.mean(tail)
+    hard_stress, _ = mean_stresses(os.path.join(a.workdir, "hard.stress.dat"), discard=min(20.0, a.strain / 5))
+
+    zeta = -math.log(E) / math.sqrt(math.pi ** 2 + math.log(E) ** 2)
+    phi = math.exp(-zeta / math.sqrt(1 - zeta ** 2) * math.atan(math.sqrt(1 - zeta ** 2) / zeta))
+    meff, vref = 0.5, 2 * math.sqrt(T)
+    kn = meff * (vref * phi / 0.02) ** 2
+    w0 = math.sqrt(kn / meff)
+    gn = 2 * zeta * w0
+    tc = math.pi / (w0 * math.sqrt(1 - zeta ** 2))
+    dt = tc / 50
+
+    gran = []
+    for _ in range(a.repeats):
+        wall, out = run([LMP, "-in", os.path.join(HERE, "in.bench-gran"), "-log", "none",
+                         "-var", "data", "steady.data", "-var", "kn", repr(kn), "-var", "gamman", repr(gn),
+                         "-var", "dt", repr(dt), "-var", "strain", str(a.gran_strain), "-var", "out", "gran"],
+                        a.workdir)
+        gran.append((wall, loop_steps(out)))
+    gran_wall = statistics.median(g[0] for g in gran)
+    gran_steps = gran[0][1]
+    try:
+        gran_stress, _ = mean_stresses(os.path.join(a.workdir, "gran.stress.dat"), discard=0, nblock=4)
+    except ValueError:
+        gran_stress = [(float("nan"), float("nan"))] * 6
+
+    hard_wall = statistics.median(walls)
+    per_strain_hard = hard_wall / a.strain
+    per_strain_gran = gran_wall / a.gran_strain
+    rows = [
+        "| | hard/overlap (WETAGG) | gran/hooke (stock) |",
+        "|---|---|---|",
+        f"| strain simulated | {a.strain:g} | {a.gran_strain:g} |",
+        f"| wall time, median of {a.repeats} (s) | {hard_wall:.2f} ({', '.join('%.2f' % w for w in walls)}) | "
+        f"{gran_wall:.2f} ({', '.join('%.2f' % g[0] for g in gran)}) |",
+        f"| steps | {steps} | {gran_steps} |",
+        f"| steps per unit strain | {steps / a.strain:.0f} | {gran_steps / a.gran_strain:.0f} |",
+        f"| collisions (impulses) | {coll:.3g} | - |",
+        f"| particle-steps per second | {N * steps / hard_wall:.3g} | {N * gran_steps / gran_wall:.3g} |",
+        f"| wall time per unit strain (s) | {per_strain_hard:.4f} | {per_strain_gran:.4f} |",
+        f"| speed ratio per unit strain | {per_strain_gran / per_strain_hard:.1f} x | 1 |",
+    ]
+    params = (f"Steady granular temperature of the hard run T = {T:.4f} (shear rate 1, d = m = 1), "
+              f"v_ref = {vref:.4f}; soft spheres: zeta = {zeta:.4f}, kn = {kn:.4g}, gamma_n = {gn:.4g}, "
+              f"t_c = {tc:.4g}, dt = {dt:.4g}.")
+    stress = ["| stress / (rho_p d^2 rate^2) | hard/overlap | gran/hooke |", "|---|---|---|"]
+    for name, (m1, e1), (m2, e2) in zip(NAMES, hard_stress, gran_stress):
+        stress.append(f"| {name} | {m1:.3f} +- {e1:.3f} | {m2:.3f} +- {e2:.3f} |")
+    targets = [f"- 100-strain run under 10 s on one core: {'met' if hard_wall < 10 else 'MISSED'} "
+               f"({hard_wall:.2f} s median; the paper needed about 3 CPU hours on a MIPS R8000)",
+               f"- at least 20 x faster per unit strain than gran/hooke: "
+               f"{'met' if per_strain_gran / per_strain_hard >= 20 else 'MISSED'} ({per_strain_gran / per_strain_hard:.1f} x)"]
+    report = "\n".join(rows + ["", params, "", *stress, "",
+                               f"Hard-disk stresses over strain 20-{a.strain:g}; soft-sphere stresses over its "
+                               f"{a.gran_strain:g} strain units from the same steady state (4 blocks).", "",
+                               "Targets:", *targets, ""])
+    print(report)
+    if a.write_doc:
+        with open(a.write_doc) as fh:
+            doc = fh.read()
+        begin, end = "<!-- bench:begin -->", "<!-- bench:end -->"
+        head, rest = doc.split(begin)
+        _, tail_doc = rest.split(end)
+        with open(a.write_doc, "w") as fh:
+            fh.write(head + begin + "\n" + report + end + tail_doc)
+
+
+if __name__ == "__main__":
+    main()
