@@ -27,6 +27,8 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 add_library(wetagg_core STATIC
   src/core/hard_collision.cpp
   src/core/contact_solver.cpp
+  src/core/rigid_frame.cpp
+  src/core/shape.cpp
   src/core/restitution_table.cpp)
 target_include_directories(wetagg_core PUBLIC ${CMAKE_SOURCE_DIR}/src)
 target_link_libraries(wetagg_core PUBLIC Eigen3::Eigen)
@@ -34,7 +36,7 @@ target_compile_options(wetagg_core PRIVATE -Wall -Wextra)
 
 # the plugin: one loader registering every style
 set(WETAGG_STYLE_SOURCES src/pair_hard_overlap.cpp src/fix_hard_overlap_stats.cpp src/fix_flip_guard.cpp
-  src/wetagg_info.cpp)
+  src/fix_binder_stokes.cpp src/fix_recenter_shear.cpp src/compute_agglomerate.cpp src/wetagg_info.cpp)
 add_library(wetaggplugin MODULE
   src/wetaggplugin.cpp ${WETAGG_STYLE_SOURCES})
 target_compile_definitions(wetaggplugin PRIVATE WETAGG_VERSION="${PROJECT_VERSION}")

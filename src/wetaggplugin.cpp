@@ -10,8 +10,11 @@
 #include "library.h"
 #include "version.h"
 
+#include "compute_agglomerate.h"
+#include "fix_binder_stokes.h"
 #include "fix_flip_guard.h"
 #include "fix_hard_overlap_stats.h"
+#include "fix_recenter_shear.h"
 #include "pair_hard_overlap.h"
 #include "wetagg_info.h"
 
@@ -29,6 +32,10 @@ namespace {
 template <class T> void *make_pair(LAMMPS *lmp)
 {
   return new T(lmp);
+}
+template <class T> void *make_compute(LAMMPS *lmp, int argc, char **argv)
+{
+  return new T(lmp, argc, argv);
 }
 template <class T> void *make_command(LAMMPS *lmp)
 {
@@ -85,6 +92,15 @@ extern "C" void lammpsplugin_init(void *lmpptr, void *handle, void *regfunc)
   register_style(reg, handle, lmpptr, "fix", "WETAGG/FLIPGUARD",
                  "internal: neighbor rebuilds around box flips for Lees-Edwards velocities",
                  (void *) &make_fix<FixFlipGuard>, true);
+  register_style(reg, handle, lmpptr, "fix", "binder/stokes",
+                 "Stokes drag of a binder relative to the agglomerate's rigid-body motion",
+                 (void *) &make_fix<FixBinderStokes>, true);
+  register_style(reg, handle, lmpptr, "fix", "recenter/shear",
+                 "holds a group's centre of mass at the box centre in Lees-Edwards shear",
+                 (void *) &make_fix<FixRecenterShear>, true);
+  register_style(reg, handle, lmpptr, "compute", "agglomerate",
+                 "major axis, elongation, orientation and gyration of a group",
+                 (void *) &make_compute<ComputeAgglomerate>, true);
   register_style(reg, handle, lmpptr, "command", "wetagg", "reports the loaded WETAGG package",
                  (void *) &make_command<WetaggInfo>, false);
 }

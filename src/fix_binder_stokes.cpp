@@ -1,0 +1,230 @@
+/* ----------------------------------------------------------------------
+   WETAGG: fix binder/stokes.
+
+   Each step, before the collisions: the group's rigid-body motion (centre-of-mass
+   velocity V and angular velocity omega, from its linear and angular momentum; enhanced
+   masses) is split off every member's velocity, U = U_A + U_R, and the rest relaxes
+   exactly over the step, dU_R/dt = -U_R/tau (stiff: dt/tau ~ 40 in the paper's case, so
+   explicit or end-of-step-velocity schemes would erase the Stokes-number dependence):
+       U_R -> U_R e^{-dt/tau},   x -> x_cm + V dt + Rot(omega dt)(x - x_cm) + U_R tau (1 - e^{-dt/tau})
+       U   -> V + omega x Rot(omega dt)(x - x_cm) + U_R e^{-dt/tau}
+   The rigid part is moved by an exact rotation (a straight step along omega x r would
+   inflate the agglomerate by (omega dt)^2/2 per step). Since U_R carries no momentum and no
+   angular momentum, both are conserved to round-off. Positions and velocities are taken
+   unwrapped across periodic and Lees-Edwards boundaries.
+------------------------------------------------------------------------- */
+
+#include "fix_binder_stokes.h"
+
+#include "atom.h"
+#include "comm.h"
+#include "core/rigid_frame.h"
+#include "domain.h"
+#include "error.h"
+#include "group.h"
+#include "lees_edwards.h"
+#include "modify.h"
+#include "update.h"
+#include "utils.h"
+
+#include <cmath>
+#include <cstring>
+
+using namespace LAMMPS_NS;
+using namespace FixConst;
+
+FixBinderStokes::FixBinderStokes(LAMMPS *lmp, int narg, char **arg) :
+    Fix(lmp, narg, arg), tau(0.0), viscosity(0.0), beta(1.0), dissipated(0.0), rotations(0.0),
+    omega_z(0.0), group_mass(0.0)
+{
+  time_integrate = 1;
+  scalar_flag = 1;
+  vector_flag = 1;
+  size_vector = 4;
+  global_freq = 1;
+  extscalar = 1;
+  extvector = 0;
+  restart_global = 1;
+  dynamic_group_allow = 1;
+
+  bool beta_given = false;
+  for (int iarg = 3; iarg < narg; iarg += 2) {
+    if (iarg + 2 > narg) error->all(FLERR, "Fix {} keyword '{}' needs a value", style, arg[iarg]);
+    const double value = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+    if (strcmp(arg[iarg], "tau") == 0) {
+      if (!(value > 0.0)) error->all(FLERR, "Fix {} tau {} must be positive", style, arg[iarg + 1]);
+      tau = value;
+    } else if (strcmp(arg[iarg], "viscosity") == 0) {
+      if (!(value > 0.0))
+        error->all(FLERR, "Fix {} viscosity {} must be positive", style, arg[iarg + 1]);
+      viscosity = value;
+    } else if (strcmp(arg[iarg], "beta") == 0) {
+      if (!(value >= 1.0))
+        error->all(FLERR, "Fix {} beta {} must be at least 1 (binder only adds mass)", style,
+                   arg[iarg + 1]);
+      beta = value;
+      beta_given = true;
+    } else {
+      error->all(FLERR, "Unknown fix {} keyword '{}' (expected tau, viscosity or beta)", style,
+                 arg[iarg]);
+    }
+  }
+  if ((tau > 0.0) == (viscosity > 0.0))
+    error->all(FLERR, "Fix {} needs exactly one of 'tau T' or 'viscosity MU'", style);
+  if (beta_given && tau > 0.0)
+    error->all(FLERR, "Fix {} beta only enters tau from the viscosity; with 'tau' give the "
+               "enhanced masses with 'set ... mass' and drop beta", style);
+}
+
+int FixBinderStokes::setmask()
+{
+  return INITIAL_INTEGRATE;
+}
+
+void FixBinderStokes::init()
+{
+  if (viscosity > 0.0 && !atom->radius_flag)
+    error->all(FLERR, "Fix {} viscosity needs per-atom diameters (atom_style sphere)", style);
+  if (group->count(igroup) == 0)
+    error->all(FLERR, "Fix {} group {} is empty", style, group->names[igroup]);
+
+  // the fix moves its atoms itself: no other integrator may move them too
+  const int *mask = atom->mask;
+  for (int f = 0; f < modify->nfix; ++f) {
+    Fix *other = modify->fix[f];
+    if (other == this || !other->time_integrate) continue;
+    int local = 0;
+    for (int i = 0; i < atom->nlocal; ++i)
+      if ((mask[i] & groupbit) && (mask[i] & other->groupbit)) ++local;
+    int both = 0;
+    MPI_Allreduce(&local, &both, 1, MPI_INT, MPI_SUM, world);
+    if (both)
+      error->all(FLERR, "Fix {} integrates group {} itself, but fix {} ({}) also moves {} of its "
+                 "atoms: apply that fix to a group without them (e.g. group rest subtract all {})",
+                 style, group->names[igroup], other->id, other->style, both, group->names[igroup]);
+  }
+}
+
+void FixBinderStokes::setup(int)
+{
+  group_mass = group->mass(igroup);
+}
+
+void FixBinderStokes::reset_dt() {}
+
+double FixBinderStokes::relaxation_time(int i) const
+{
+  if (tau > 0.0) return tau;
+  // Stokes: tau = m_bare / (3 pi mu d); the masses include the binder's beta
+  const double m = atom->rmass ? atom->rmass[i] : atom->mass[atom->type[i]];
+  return (m / beta) / (3.0 * M_PI * viscosity * 2.0 * atom->radius[i]);
+}
+
+void FixBinderStokes::initial_integrate(int)
+{
+  double **x = atom->x, **v = atom->v;
+  const int *mask = atom->mask;
+  const imageint *image = atom->image;
+  const int nlocal = atom->nlocal;
+  const double dt = update->dt;
+  const int dim = domain->dimension;
+
+  // 1. rigid-body frame of the whole group, from unwrapped positions and velocities
+  wetagg::RigidFrame frame;
+  double xu[3], off[3], vu[3];
+  for (int i = 0; i < nlocal; ++i) {
+    if (!(mask[i] & groupbit)) continue;
+    domain->unmap(x[i], image[i], xu);
+    wetagg::image_velocity_offset(domain, image[i], off);
+    for (int k = 0; k < 3; ++k) vu[k] = v[i][k] + off[k];
+    frame.add(atom->rmass ? atom->rmass[i] : atom->mass[atom->type[i]], xu, vu);
+  }
+  double all[wetagg::RigidFrame::NSUMS];
+  MPI_Allreduce(frame.sums(), all, wetagg::RigidFrame::NSUMS, MPI_DOUBLE, MPI_SUM, world);
+  for (int k = 0; k < wetagg::RigidFrame::NSUMS; ++k) frame.sums()[k] = all[k];
+  frame.solve(dim);
+  const double *w = frame.omega(), *V = frame.velocity(), *c = frame.com();
+
+  // rotation by |omega| dt about omega (Rodrigues), the exact rigid motion of a step
+  const double wn = std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
+  double rot[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  if (wn > 0.0) {
+    const double th = wn * dt, ax[3] = {w[0] / wn, w[1] / wn, w[2] / wn};
+    const double cs = std::cos(th), sn = std::sin(th), cc = 1.0 - cs;
+    rot[0][0] = cs + ax[0] * ax[0] * cc;
+    rot[0][1] = ax[0] * ax[1] * cc - ax[2] * sn;
+    rot[0][2] = ax[0] * ax[2] * cc + ax[1] * sn;
+    rot[1][0] = ax[1] * ax[0] * cc + ax[2] * sn;
+    rot[1][1] = cs + ax[1] * ax[1] * cc;
+    rot[1][2] = ax[1] * ax[2] * cc - ax[0] * sn;
+    rot[2][0] = ax[2] * ax[0] * cc - ax[1] * sn;
+    rot[2][1] = ax[2] * ax[1] * cc + ax[0] * sn;
+    rot[2][2] = cs + ax[2] * ax[2] * cc;
+  }
+
+  // 2. every member: exact relaxation of the rest, exact rigid motion of the frame
+  double lost = 0.0;
+  for (int i = 0; i < nlocal; ++i) {
+    if (!(mask[i] & groupbit)) continue;
+    const wetagg::StokesStep step = wetagg::StokesStep::make(dt, relaxation_time(i));
+    domain->unmap(x[i], image[i], xu);
+    wetagg::image_velocity_offset(domain, image[i], off);
+    double ua[3], ur[3], r[3], rr[3];
+    frame.velocity_at(xu, ua);
+    for (int k = 0; k < 3; ++k) {
+      ur[k] = v[i][k] + off[k] - ua[k];
+      r[k] = xu[k] - c[k];
+    }
+    for (int k = 0; k < 3; ++k) rr[k] = rot[k][0] * r[0] + rot[k][1] * r[1] + rot[k][2] * r[2];
+    const double m = atom->rmass ? atom->rmass[i] : atom->mass[atom->type[i]];
+    const double ur2 = ur[0] * ur[0] + ur[1] * ur[1] + ur[2] * ur[2];
+    lost += 0.5 * m * ur2 * (1.0 - step.decay * step.decay);
+    const double wr[3] = {w[1] * rr[2] - w[2] * rr[1], w[2] * rr[0] - w[0] * rr[2],
+                          w[0] * rr[1] - w[1] * rr[0]};
+    for (int k = 0; k < 3; ++k) {
+      const double xnew = c[k] + V[k] * dt + rr[k] + step.reach * ur[k];
+      x[i][k] += xnew - xu[k];
+      v[i][k] = V[k] + wr[k] + step.decay * ur[k] - off[k];
+    }
+    if (dim == 2) v[i][2] = 0.0;
+  }
+  dissipated += lost;
+  omega_z = w[2];
+  rotations += w[2] * dt / (2.0 * M_PI);
+}
+
+double FixBinderStokes::compute_scalar()
+{
+  double all = 0.0;
+  MPI_Allreduce(&dissipated, &all, 1, MPI_DOUBLE, MPI_SUM, world);
+  return all;
+}
+
+double FixBinderStokes::compute_vector(int n)
+{
+  switch (n) {
+    case 0: return compute_scalar();
+    case 1: return rotations;
+    case 2: return omega_z;
+    case 3: return group_mass;
+    default: return 0.0;
+  }
+}
+
+void FixBinderStokes::write_restart(FILE *fp)
+{
+  double all = compute_scalar();
+  if (comm->me == 0) {
+    const double list[2] = {all, rotations};
+    const int size = sizeof(list);
+    fwrite(&size, sizeof(int), 1, fp);
+    fwrite(list, sizeof(double), 2, fp);
+  }
+}
+
+void FixBinderStokes::restart(char *buf)
+{
+  const auto list = reinterpret_cast<double *>(buf);
+  dissipated = comm->me == 0 ? list[0] : 0.0;    // a per-rank sum: keep the total on rank 0
+  rotations = list[1];
+}

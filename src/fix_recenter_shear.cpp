@@ -1,0 +1,149 @@
+/* ----------------------------------------------------------------------
+   WETAGG: fix recenter/shear.
+
+   Frame. In LAMMPS's Lees-Edwards convention (fix deform ... remap v, compute
+   temp/deform) the streaming velocity is zero at the bottom of the box, so the box
+   centre, where the agglomerate is to be held, streams at rate x Ly/2; holding it there
+   would move every atom by that much per unit time and rebuild neighbor lists all the
+   time. At its first setup the fix therefore moves the system's velocities, once, to the
+   frame at rest at the box centre (vx -= rate x (y_c - ylo), a Galilean change that alters
+   no peculiar velocity) and sets the box's streaming velocity at its bottom
+   (domain->h_ratelo[0] = -rate x Ly/2) so compute temp/deform and the pressure computes
+   subtract the same profile as before. After that the group only moves with its own
+   peculiar motion and the shifts are small.
+
+   Recentring. Every step after the drift (post_integrate, before collisions and
+   communication) the group's unwrapped centre of mass is computed and every atom moved
+   by d = centre - com; a vertical part d_y also changes every x velocity by rate x d_y,
+   so the peculiar velocities, and with them the stresses and temperatures, are unchanged,
+   and so is the total peculiar momentum.
+------------------------------------------------------------------------- */
+
+#include "fix_recenter_shear.h"
+
+#include "atom.h"
+#include "comm.h"
+#include "core/shear_frame.h"
+#include "domain.h"
+#include "error.h"
+#include "group.h"
+#include "update.h"
+
+#include <cmath>
+
+using namespace LAMMPS_NS;
+using namespace FixConst;
+
+FixRecenterShear::FixRecenterShear(LAMMPS *lmp, int narg, char **arg) :
+    Fix(lmp, narg, arg), boosted(0), shift{0, 0, 0}, last{0, 0, 0}
+{
+  if (narg != 3)
+    error->all(FLERR, "Fix {} takes no arguments after the group, got '{}'", style, arg[3]);
+  vector_flag = 1;
+  size_vector = 6;
+  global_freq = 1;
+  extvector = 0;
+  restart_global = 1;
+  dynamic_group_allow = 1;
+}
+
+int FixRecenterShear::setmask()
+{
+  return POST_INTEGRATE;
+}
+
+void FixRecenterShear::init()
+{
+  if (!domain->triclinic || !domain->deform_vremap)
+    error->all(FLERR, "Fix {} needs a Lees-Edwards box: a triclinic box sheared by fix deform "
+               "with 'remap v' (for a box at rest use fix recenter)", style);
+  if (!domain->xperiodic || !domain->yperiodic)
+    error->all(FLERR, "Fix {} needs a box periodic in x and y", style);
+  const double *r = domain->h_rate;
+  if (r[0] != 0.0 || r[1] != 0.0 || r[2] != 0.0 || r[3] != 0.0 || r[4] != 0.0)
+    error->all(FLERR, "Fix {} supports simple shear by the xy tilt only (fix deform xy erate); "
+               "this box also changes its lengths or its xz/yz tilts", style);
+  if (group->count(igroup) == 0)
+    error->all(FLERR, "Fix {} group {} is empty", style, group->names[igroup]);
+}
+
+void FixRecenterShear::setup(int)
+{
+  centre_frame();
+  recenter();
+}
+
+void FixRecenterShear::centre_frame()
+{
+  const double rate_ly = domain->h_rate[5];    // d(xy)/dt = shear rate x Ly
+  if (!boosted) {
+    // velocity of LAMMPS's streaming profile at the box centre
+    const double ucentre = 0.5 * rate_ly + domain->h_ratelo[0];
+    double **v = atom->v;
+    for (int i = 0; i < atom->nlocal; ++i) v[i][0] -= ucentre;
+    boosted = 1;
+  }
+  domain->h_ratelo[0] = -0.5 * rate_ly;
+}
+
+void FixRecenterShear::recenter()
+{
+  double **x = atom->x, **v = atom->v;
+  const int *mask = atom->mask;
+  const imageint *image = atom->image;
+  const int nlocal = atom->nlocal;
+
+  double local[4] = {0, 0, 0, 0}, xu[3];
+  for (int i = 0; i < nlocal; ++i) {
+    if (!(mask[i] & groupbit)) continue;
+    const double m = atom->rmass ? atom->rmass[i] : atom->mass[atom->type[i]];
+    domain->unmap(x[i], image[i], xu);
+    local[0] += m;
+    for (int k = 0; k < 3; ++k) local[1 + k] += m * xu[k];
+  }
+  double all[4];
+  MPI_Allreduce(local, all, 4, MPI_DOUBLE, MPI_SUM, world);
+  if (all[0] <= 0.0) return;    // group emptied during the run: nothing to hold
+
+  // centre: middle of the x range, the y range and the z range of the box (x does not
+  // follow the tilt, so the centre stays put while the box shears)
+  const double centre[3] = {0.5 * (domain->boxlo[0] + domain->boxhi[0]),
+                            0.5 * (domain->boxlo[1] + domain->boxhi[1]),
+                            0.5 * (domain->boxlo[2] + domain->boxhi[2])};
+  for (int k = 0; k < 3; ++k) last[k] = centre[k] - all[1 + k] / all[0];
+  if (domain->dimension == 2) last[2] = 0.0;
+  const double rate = domain->h_rate[5] / domain->yprd;
+  const double dvx = wetagg::shear_velocity_shift(rate, last[1]);
+  for (int i = 0; i < nlocal; ++i) {
+    for (int k = 0; k < 3; ++k) x[i][k] += last[k];
+    v[i][0] += dvx;
+  }
+  for (int k = 0; k < 3; ++k) shift[k] += last[k];
+}
+
+void FixRecenterShear::post_integrate()
+{
+  domain->h_ratelo[0] = -0.5 * domain->h_rate[5];
+  recenter();
+}
+
+double FixRecenterShear::compute_vector(int n)
+{
+  return n < 3 ? shift[n] : last[n - 3];
+}
+
+void FixRecenterShear::write_restart(FILE *fp)
+{
+  if (comm->me != 0) return;
+  const double list[4] = {static_cast<double>(boosted), shift[0], shift[1], shift[2]};
+  const int size = sizeof(list);
+  fwrite(&size, sizeof(int), 1, fp);
+  fwrite(list, sizeof(double), 4, fp);
+}
+
+void FixRecenterShear::restart(char *buf)
+{
+  const auto list = reinterpret_cast<double *>(buf);
+  boosted = static_cast<int>(list[0]);
+  for (int k = 0; k < 3; ++k) shift[k] = list[1 + k];
+}
