@@ -24,7 +24,8 @@ using namespace FixConst;
 enum { STEPS = 0, COLL_PER_STEP, FRESH_PER_STEP, MEAN_OVERLAP, MAX_OVERLAP, DT_TARGET, NVEC };
 
 FixHardOverlapStats::FixHardOverlapStats(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), target(0.0), pair(nullptr), nsteps(0), reduced_at(-1), nsteps_reduced(0)
+    Fix(lmp, narg, arg), target(0.0), growth(2.0), pair(nullptr), nsteps(0), reduced_at(-1),
+    nsteps_reduced(0)
 {
   vector_flag = 1;
   size_vector = NVEC;
@@ -40,6 +41,12 @@ FixHardOverlapStats::FixHardOverlapStats(LAMMPS *lmp, int narg, char **arg) :
       if (!(target > 0.0 && target < 0.5))
         error->all(FLERR, "Fix {} target {} must lie in (0, 0.5): it is a fraction of the "
                    "contact distance", style, arg[iarg + 1]);
+      iarg += 2;
+    } else if (strcmp(arg[iarg], "growth") == 0) {
+      if (iarg + 2 > narg) error->all(FLERR, "Fix {} keyword growth needs a value", style);
+      growth = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (!(growth > 1.0))
+        error->all(FLERR, "Fix {} growth {} must be larger than 1", style, arg[iarg + 1]);
       iarg += 2;
     } else {
       error->all(FLERR, "Unknown fix {} keyword: {}", style, arg[iarg]);
@@ -92,7 +99,9 @@ double FixHardOverlapStats::compute_vector(int n)
     case MEAN_OVERLAP: return total.mean_overlap();
     case MAX_OVERLAP: return total.overlap_max;
     case DT_TARGET:
-      return target > 0.0 ? total.dt_for_target(update->dt, target) : update->dt;
+      // a cold start sees few, slow collisions and would suggest a far too large step
+      return target > 0.0 ? MIN(total.dt_for_target(update->dt, target), growth * update->dt)
+                          : update->dt;
     default: return 0.0;
   }
 }

@@ -30,6 +30,7 @@ class FixHardOverlapStats : public Fix {
 
  protected:
   double target;                 // set point of the mean overlap, 0 if none
+  double growth;                 // largest factor by which the suggested dt may grow
   class PairHardOverlap *pair;
   bigint nsteps;                 // steps accumulated since the start of the run
   wetagg::OverlapStats local;    // this rank's sums since the start of the run

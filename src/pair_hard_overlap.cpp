@@ -17,6 +17,7 @@
 #include "core/restitution_table.h"
 #include "domain.h"
 #include "error.h"
+#include "fix.h"
 #include "force.h"
 #include "memory.h"
 #include "modify.h"
@@ -33,7 +34,7 @@ using namespace LAMMPS_NS;
 enum { NCOLL = 0, NFRESH, OVERLAP_SUM, NSWEEPS, NUNCONVERGED, NEXTRA };
 
 PairHardOverlap::PairHardOverlap(LAMMPS *lmp) :
-    Pair(lmp), restitution(nullptr), rule(RULE_CONTACT), max_sweeps(100), tolerance(1e-6), comm_mode(COMM_COUNTS),
+    Pair(lmp), restitution(nullptr), drag_groupbits(0), rule(RULE_CONTACT), max_sweeps(100), tolerance(1e-6), comm_mode(COMM_COUNTS),
     sweeps_done(0), unconverged_steps(0)
 {
   comm_forward = 3;
@@ -186,6 +187,11 @@ void PairHardOverlap::init_style()
                "use 'comm_modify vel yes'");
   wetagg::compat::request_size_newtoff_list(neighbor, this, instance_me);
 
+  // particles integrated by fix binder/stokes do not fly free after a collision
+  drag_groupbits = 0;
+  for (int f = 0; f < modify->nfix; ++f)
+    if (strcmp(modify->fix[f]->style, "binder/stokes") == 0) drag_groupbits |= modify->fix[f]->groupbit;
+
   // keeps Lees-Edwards velocities right across box flips (see fix_flip_guard.h)
   if (domain->triclinic && modify->find_fix("WETAGG_FLIPGUARD") < 0)
     modify->add_fix("WETAGG_FLIPGUARD all WETAGG/FLIPGUARD");
@@ -299,8 +305,14 @@ void PairHardOverlap::compute(int eflag, int vflag)
 
   // 4. rule contact: since a fresh collision happened at contact, the particles have
   // been moving apart with their new velocities for the rest of the step
+  // (particles held by a binder are not in free flight: their integrator moves them)
   if (rule == RULE_CONTACT) {
     dx.assign(3 * static_cast<size_t>(nlocal), 0.0);
+    if (drag_groupbits) {
+      const int *mask = atom->mask;
+      for (int i = 0; i < nall; ++i)
+        if (mask[i] & drag_groupbits) inv_mass[i] = 0.0;
+    }
     solver.displacements(dx.data(), inv_mass.data(), nlocal);
     for (int i = 0; i < nlocal; ++i)
       for (int k = 0; k < 3; ++k) x[i][k] += dx[3 * i + k];

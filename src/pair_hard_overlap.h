@@ -42,6 +42,7 @@ class PairHardOverlap : public Pair {
 
  protected:
   double **restitution;             // e[I][J]
+  int drag_groupbits;               // groups of fix binder/stokes (no free-flight correction)
   std::vector<double> maxrad;       // largest radius of each type, for the cutoffs
   enum { RULE_CONTACT, RULE_OVERLAP } rule;    // where a fresh collision acts
   int max_sweeps;                   // limit of solver sweeps per step

@@ -82,6 +82,9 @@ expect_error("stats fix without hard/overlap",
 expect_error("stats fix target out of range",
              with_pair("pair_style hard/overlap\npair_coeff * * 0.5\nfix s all hard/overlap/stats target 0.7"),
              "target 0.7 must lie in (0, 0.5)")
+expect_error("stats fix growth not above 1",
+             with_pair("pair_style hard/overlap\npair_coeff * * 0.5\nfix s all hard/overlap/stats growth 1"),
+             "growth 1 must be larger than 1")
 expect_error("stats fix unknown keyword",
              with_pair("pair_style hard/overlap\npair_coeff * * 0.5\nfix s all hard/overlap/stats goal 0.1"),
              "Unknown fix hard/overlap/stats keyword: goal")
