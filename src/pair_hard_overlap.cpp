@@ -252,7 +252,10 @@ void PairHardOverlap::compute(int eflag, int vflag)
       // rule contact: a fresh collision acts with the normal and centre distance of the
       // moment of contact; rule overlap (Hopkins & Louge as published): at the overlap
       bool added;
-      if (rule == RULE_CONTACT && timing.fresh) {
+      // a binder-held particle is not in free flight, so its collision acts at the
+      // current positions (which also keeps the angular momentum of such pairs exact)
+      const bool free_flight = !(drag_groupbits & (atom->mask[i] | atom->mask[j]));
+      if (rule == RULE_CONTACT && timing.fresh && free_flight) {
         added = solver.add(i, j, timing.normal, c.contact, timing.since, c.dv, rmass[i], rmass[j],
                            restitution[type[i]][type[j]]);
       } else {

@@ -1,0 +1,148 @@
+"""fix binder/stokes and fix recenter/shear: conservation, exact relaxation, recentring,
+MPI independence, bad input. A cluster of disks (2D) or spheres (3D) held by a binder."""
+import os
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+from wetagg_testlib import PREAMBLE, Checks, run_lmp, run_ok, thermo  # noqa: E402
+
+c = Checks()
+
+
+def cluster_deck(dim=2, e="1.0", tau="0.02", extra="", run="run 400", box="block", shear=False):
+    z = "-0.5 0.5" if dim == 2 else "-12 12"
+    region = (f"region box prism -12 12 -12 12 {z} 0 0 0 units box" if box == "prism"
+              else f"region box block -12 12 -12 12 {z} units box")
+    lattice = "lattice sq 1.0 origin 0.5 0.5 0" if dim == 2 else "lattice sc 1.0 origin 0.5 0.5 0.5"
+    shape = "region ball sphere 0 0 0 4.6 units box" if dim == 3 else "region ball sphere 0 0 0 5.6 units box"
+    deform = "fix shear all deform 1 xy erate 0.5 remap v flip yes" if shear else ""
+    return f"""{PREAMBLE}
+units lj
+dimension {dim}
+atom_style sphere
+boundary p p p
+comm_modify vel yes
+{region}
+create_box 1 box
+{shape}
+{lattice}
+create_atoms 1 region ball
+set group all diameter 1.0
+set group all mass 1.0
+pair_style hard/overlap tolerance 1e-10 sweeps 1000  # collisions exact: the test is about the drag
+pair_coeff * * {e}
+neighbor 0.3 bin
+neigh_modify delay 0 every 1 check yes
+velocity all create 1.0 5511 dist gaussian mom yes rot yes loop geom
+velocity all set 0.3 -0.2 NULL sum yes
+{deform}
+fix drag all binder/stokes tau {tau}
+{"fix 2d all enforce2d" if dim == 2 else ""}
+compute unw all property/atom xu yu zu
+variable Lz atom mass*(c_unw[1]*vy-c_unw[2]*vx)
+variable Lx atom mass*(c_unw[2]*vz-c_unw[3]*vy)
+compute L all reduce sum v_Lz v_Lx
+compute p all reduce sum vx vy vz
+compute coll all pair hard/overlap
+timestep 0.01
+{extra}
+thermo_style custom step c_p[1] c_p[2] c_p[3] c_L[1] c_L[2] ke f_drag f_drag[2] c_coll[1]
+thermo_modify format float %22.15e norm no
+thermo 1
+{run}
+"""
+
+
+for dim in (2, 3):
+    for np_ in (1, 2):
+        out, _ = run_ok(cluster_deck(dim=dim), nprocs=np_)
+        rows = thermo(out)
+        r0 = rows[0]
+        keys = ["c_p[1]", "c_p[2]", "c_p[3]", "c_L[1]"] + (["c_L[2]"] if dim == 3 else [])
+        drift = max(abs(r[k] - r0[k]) for r in rows for k in keys)
+        ncoll = sum(r["c_coll[1]"] for r in rows)
+        # e = 1: collisions keep the energy, so all that was lost went through the drag
+        lost = r0["KinEng"] - rows[-1]["KinEng"]
+        gap = abs(lost - rows[-1]["f_drag"]) / r0["KinEng"]
+        c.check(drift < 1e-10 and ncoll > 0 and gap < 1e-9 and lost > 0.5 * r0["KinEng"],
+                f"{dim}D {np_} ranks: momentum and angular momentum drift {drift:.1e} over {len(rows)} steps "
+                f"with {ncoll:.0f} collisions; energy lost {lost:.4f} = dissipated {rows[-1]['f_drag']:.4f} "
+                f"(gap {gap:.1e} of the initial)")
+
+# 1 vs 2 ranks: same trajectory from the same data file (IDs from create_atoms depend on
+# the rank count)
+_, w0 = run_ok(cluster_deck(dim=2, e="0.0", run="write_data init.data"))
+data = os.path.join(w0, "init.data")
+run = f"""delete_atoms group all
+read_data {data} add merge
+dump d all custom 100 final.dump id x y vx vy
+dump_modify d sort id format float %20.15g
+run 100"""
+_, w1 = run_ok(cluster_deck(dim=2, e="0.0", run=run))
+_, w2 = run_ok(cluster_deck(dim=2, e="0.0", run=run), nprocs=2)
+
+
+def dump(wd):
+    lines = open(os.path.join(wd, "final.dump")).read().splitlines()
+    start = max(i for i, l in enumerate(lines) if l.startswith("ITEM: ATOMS"))
+    return {int(l.split()[0]): [float(x) for x in l.split()[1:]] for l in lines[start + 1:]}
+
+
+a, b = dump(w1), dump(w2)
+d = max(abs(x - y) for i in a for x, y in zip(a[i], b[i]))
+c.check(d < 1e-9, f"binder cluster, e = 0, 100 steps: 1 vs 2 ranks differ by {d:.1e}")
+
+# recentring in a Lees-Edwards box: the cluster's centre of mass sits at the box centre
+rec = """fix centre all recenter/shear
+compute cm all com
+variable dx equal c_cm[1]-0.5*(xlo+xhi)
+variable dy equal c_cm[2]-0.5*(ylo+yhi)
+thermo_style custom step v_dx v_dy f_centre[1] f_centre[2]
+thermo_modify format float %22.15e
+thermo 10
+run 500"""
+for np_ in (1, 2):
+    out, _ = run_ok(cluster_deck(dim=2, e="0.5", box="prism", shear=True, run=rec), nprocs=np_)
+    rows = thermo(out)
+    worst = max(max(abs(r["v_dx"]), abs(r["v_dy"])) for r in rows)
+    moved = max(abs(r["f_centre[1]"]) + abs(r["f_centre[2]"]) for r in rows)
+    c.check(worst < 1e-6 * 24 and moved > 1e-3,
+            f"recenter/shear, {np_} ranks: centre of mass within {worst:.1e} of the box centre "
+            f"(box 24) while the window moved by up to {moved:.3f}")
+
+
+def expect_error(name, deck, needle):
+    rc, out, _ = run_lmp(deck, timeout=120)
+    crashed = any(s in out for s in ("Segmentation", "signal", "core dumped"))
+    ok = rc != 0 and "ERROR" in out and needle in out and not crashed
+    if not ok:
+        print(out[-2000:])
+    c.check(ok, f"{name}: exit {rc}, message contains '{needle}'")
+
+
+base = cluster_deck(dim=2, run="run 10")
+expect_error("non-positive tau", base.replace("binder/stokes tau 0.02", "binder/stokes tau 0"), "tau 0 must be positive")
+expect_error("negative viscosity", base.replace("binder/stokes tau 0.02", "binder/stokes viscosity -1"),
+             "viscosity -1 must be positive")
+expect_error("beta below 1", base.replace("binder/stokes tau 0.02", "binder/stokes viscosity 1 beta 0.9"),
+             "beta 0.9 must be at least 1")
+expect_error("beta with tau", base.replace("binder/stokes tau 0.02", "binder/stokes tau 0.02 beta 1.1"),
+             "beta only enters tau from the viscosity")
+expect_error("neither tau nor viscosity", base.replace("binder/stokes tau 0.02", "binder/stokes"),
+             "needs exactly one of")
+expect_error("unknown keyword", base.replace("binder/stokes tau 0.02", "binder/stokes tau 0.02 drag 3"),
+             "Unknown fix binder/stokes keyword 'drag'")
+expect_error("unknown group", base.replace("fix drag all binder/stokes", "fix drag nosuch binder/stokes"),
+             "nosuch")
+expect_error("empty group", base.replace("fix drag all binder/stokes", "group none empty\nfix drag none binder/stokes"),
+             "group none is empty")
+expect_error("double integration", base.replace("fix drag all binder/stokes tau 0.02",
+                                                "fix drag all binder/stokes tau 0.02\nfix nve all nve"),
+             "also moves")
+expect_error("recenter without Lees-Edwards box", base.replace("run 10", "fix c all recenter/shear\nrun 10"),
+             "needs a Lees-Edwards box")
+expect_error("recenter with arguments", base.replace("run 10", "fix c all recenter/shear 1\nrun 10"),
+             "takes no arguments")
+expect_error("compute agglomerate bad d0", base.replace("run 10", "compute s all agglomerate d0 -1\nrun 10"),
+             "d0 -1 must be positive")
+c.finish()
