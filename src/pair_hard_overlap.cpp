@@ -292,16 +292,38 @@ void PairHardOverlap::compute(int eflag, int vflag)
   sweeps_done = 1;
   double worst = 0.0;
   if (multi) {
+    // convergence: targets met to 'tolerance' times the fastest approach of the step
+    double fastest_local = solver.largest_approach(), fastest = 0.0;
+    MPI_Allreduce(&fastest_local, &fastest, 1, MPI_DOUBLE, MPI_MAX, world);
+    const double accept = tolerance * fastest;
+    // accelerated projected gradient on the coupled pairs; the increments of the
+    // extrapolated impulses (dvy) go to the ghosts every iteration, those of the
+    // impulses themselves (dv) when the residual is checked
     comm_mode = COMM_INCREMENTS;
-    while (true) {
-      wetagg::compat::forward_comm(comm, this);
-      const double local = solver.residual(v, dv.data());
-      MPI_Allreduce(&local, &worst, 1, MPI_DOUBLE, MPI_MAX, world);
-      if (worst <= tolerance || sweeps_done >= max_sweeps) break;
-      solver.sweep(v, dv.data(), inv_mass.data(), nlocal, true);
-      ++sweeps_done;
+    wetagg::compat::forward_comm(comm, this);
+    double local = solver.residual(v, dv.data());
+    MPI_Allreduce(&local, &worst, 1, MPI_DOUBLE, MPI_MAX, world);
+    if (worst > accept) {
+      dvy.resize(dv.size());
+      solver.apgd_begin(dv.data(), dvy.data(), nall);
+      while (sweeps_done < max_sweeps) {
+        const double part = solver.apgd_gradient_step(v, dvy.data(), nlocal);
+        double restart = 0.0;
+        MPI_Allreduce(&part, &restart, 1, MPI_DOUBLE, MPI_SUM, world);
+        solver.apgd_advance(restart, dv.data(), dvy.data(), inv_mass.data(), nlocal);
+        ++sweeps_done;
+        if (sweeps_done % 4 == 0 || sweeps_done >= max_sweeps) {
+          comm_mode = COMM_INCREMENTS;
+          wetagg::compat::forward_comm(comm, this);
+          local = solver.residual(v, dv.data());
+          MPI_Allreduce(&local, &worst, 1, MPI_DOUBLE, MPI_MAX, world);
+          if (worst <= accept) break;
+        }
+        comm_mode = COMM_EXTRAPOLATED;
+        wetagg::compat::forward_comm(comm, this);
+      }
     }
-    if (worst > tolerance) ++unconverged_steps;
+    if (worst > accept) ++unconverged_steps;
   }
   for (int i = 0; i < nlocal; ++i)
     for (int k = 0; k < 3; ++k) v[i][k] += dv[3 * i + k];
@@ -347,9 +369,10 @@ int PairHardOverlap::pack_forward_comm(int n, int *list, double *buf, int /*pbc_
     if (comm_mode == COMM_COUNTS) {
       buf[m++] = counts[j];
     } else {
-      buf[m++] = dv[3 * j];
-      buf[m++] = dv[3 * j + 1];
-      buf[m++] = dv[3 * j + 2];
+      const double *src = comm_mode == COMM_EXTRAPOLATED ? dvy.data() : dv.data();
+      buf[m++] = src[3 * j];
+      buf[m++] = src[3 * j + 1];
+      buf[m++] = src[3 * j + 2];
     }
   }
   return m;
@@ -362,9 +385,10 @@ void PairHardOverlap::unpack_forward_comm(int n, int first, double *buf)
     if (comm_mode == COMM_COUNTS) {
       counts[i] = buf[m++];
     } else {
-      dv[3 * i] = buf[m++];
-      dv[3 * i + 1] = buf[m++];
-      dv[3 * i + 2] = buf[m++];
+      double *dst = comm_mode == COMM_EXTRAPOLATED ? dvy.data() : dv.data();
+      dst[3 * i] = buf[m++];
+      dst[3 * i + 1] = buf[m++];
+      dst[3 * i + 2] = buf[m++];
     }
   }
 }

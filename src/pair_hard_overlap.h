@@ -47,11 +47,12 @@ class PairHardOverlap : public Pair {
   enum { RULE_CONTACT, RULE_OVERLAP } rule;    // where a fresh collision acts
   int max_sweeps;                   // limit of solver sweeps per step
   double tolerance;                 // relative violation of the restitution targets accepted
-  enum { COMM_COUNTS, COMM_INCREMENTS } comm_mode;
+  enum { COMM_COUNTS, COMM_INCREMENTS, COMM_EXTRAPOLATED } comm_mode;
   int sweeps_done;                  // in the last step
   bigint unconverged_steps;         // steps that hit max_sweeps
   wetagg::ContactSolver solver;
   std::vector<double> dv;           // velocity increments in a step, 3 per owned+ghost atom
+  std::vector<double> dvy;          // increments of the extrapolated impulses (solver)
   std::vector<double> counts;       // coupling sums per owned+ghost atom in a step
   std::vector<double> inv_mass;
   std::vector<double> dx;           // position corrections of owned atoms (rule contact)

@@ -61,8 +61,7 @@ inline double ContactSolver::normal_velocity(const Contact &c, const double *con
 inline double ContactSolver::violation(const Contact &c, double g) const
 {
   // target met exactly while pushing, or exceeded without a push
-  const double miss = c.impulse > 0.0 ? std::fabs(g - c.target) : std::max(0.0, c.target - g);
-  return miss / -c.g0;
+  return c.impulse > 0.0 ? std::fabs(g - c.target) : std::max(0.0, c.target - g);
 }
 
 void ContactSolver::sweep(const double *const *v, double *dv, const double *inv_mass, int nowned,
@@ -89,6 +88,13 @@ void ContactSolver::sweep(const double *const *v, double *dv, const double *inv_
   }
 }
 
+double ContactSolver::largest_approach() const
+{
+  double top = 0.0;
+  for (const Contact &c : contacts_) top = std::max(top, -c.g0);
+  return top;
+}
+
 double ContactSolver::residual(const double *const *v, const double *dv) const
 {
   double worst = 0.0;
@@ -97,6 +103,77 @@ double ContactSolver::residual(const double *const *v, const double *dv) const
     worst = std::max(worst, violation(c, normal_velocity(c, v, dv)));
   }
   return worst;
+}
+
+void ContactSolver::apgd_begin(const double *dvx, double *dvy, int nall)
+{
+  yimp_.resize(coupled_.size());
+  xnew_.resize(coupled_.size());
+  for (std::size_t q = 0; q < coupled_.size(); ++q) yimp_[q] = contacts_[coupled_[q]].impulse;
+  for (int d = 0; d < 3 * nall; ++d) dvy[d] = dvx[d];
+  theta_ = 1.0;
+}
+
+double ContactSolver::apgd_gradient_step(const double *const *v, const double *dvy, int nowned)
+{
+  // projected, diagonally preconditioned gradient step from the extrapolated impulses;
+  // the return value (restart test grad . (x_new - x_old)) counts a pair seen twice (with
+  // a non-owned copy) half each time, so its sum over ranks is the same everywhere
+  double restart = 0.0;
+  for (std::size_t q = 0; q < coupled_.size(); ++q) {
+    const Contact &c = contacts_[coupled_[q]];
+    const double grad = normal_velocity(c, v, dvy) - c.target;
+    xnew_[q] = std::max(0.0, yimp_[q] - c.weight * c.mu * grad);
+    const double share = (c.i < nowned && c.j < nowned) ? 1.0 : 0.5;
+    restart += share * grad * (xnew_[q] - c.impulse);
+  }
+  return restart;
+}
+
+void ContactSolver::apgd_advance(double restart_sum, double *dvx, double *dvy, const double *inv_mass,
+                                 int nowned)
+{
+  double beta = 0.0;
+  if (restart_sum > 0.0) {
+    theta_ = 1.0;    // the extrapolation overshot: plain projected step from here
+  } else {
+    const double t2 = theta_ * theta_;
+    const double next = 0.5 * (-t2 + theta_ * std::sqrt(t2 + 4.0));
+    beta = theta_ * (1.0 - theta_) / (t2 + next);
+    theta_ = next;
+  }
+  // x_new - x_old changes the increments of x; y = x_new + beta (x_new - x_old)
+  for (std::size_t q = 0; q < coupled_.size(); ++q) {
+    Contact &c = contacts_[coupled_[q]];
+    const double step = xnew_[q] - c.impulse;
+    c.impulse = xnew_[q];
+    yimp_[q] = xnew_[q] + beta * step;
+    xnew_[q] = step;    // kept for the extrapolated increments below
+    if (step == 0.0) continue;
+    const double pi = step * inv_mass[c.i], pj = step * inv_mass[c.j];
+    for (int d = 0; d < 3; ++d) {
+      if (c.i < nowned) dvx[3 * c.i + d] += pi * c.n[d];
+      if (c.j < nowned) dvx[3 * c.j + d] -= pj * c.n[d];
+    }
+  }
+  // dvy = dvx + beta M^-1 J^T (x_new - x_old)
+  for (int k : coupled_) {
+    const Contact &c = contacts_[k];
+    for (int d = 0; d < 3; ++d) {
+      if (c.i < nowned) dvy[3 * c.i + d] = dvx[3 * c.i + d];
+      if (c.j < nowned) dvy[3 * c.j + d] = dvx[3 * c.j + d];
+    }
+  }
+  if (beta == 0.0) return;
+  for (std::size_t q = 0; q < coupled_.size(); ++q) {
+    const Contact &c = contacts_[coupled_[q]];
+    const double step = beta * xnew_[q];
+    if (step == 0.0) continue;
+    for (int d = 0; d < 3; ++d) {
+      if (c.i < nowned) dvy[3 * c.i + d] += step * inv_mass[c.i] * c.n[d];
+      if (c.j < nowned) dvy[3 * c.j + d] -= step * inv_mass[c.j] * c.n[d];
+    }
+  }
 }
 
 void ContactSolver::displacements(double *dx, const double *inv_mass, int nowned) const

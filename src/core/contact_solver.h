@@ -63,9 +63,23 @@ class ContactSolver {
   void sweep(const double *const *v, double *dv, const double *inv_mass, int nowned,
              bool coupled_only = false);
 
-  // Largest violation of the targets, relative to each pair's approach speed, with the
-  // current increments, over the coupled pairs (isolated ones are exact after one sweep).
+  // Largest violation of the targets (a velocity) with the current increments, over the
+  // coupled pairs (isolated ones are exact after one sweep). Callers compare it with a
+  // fraction of the step's largest approach speed: relative to each pair's own approach
+  // speed, a persistent contact that barely approaches would never count as converged.
   double residual(const double *const *v, const double *dv) const;
+  double largest_approach() const;
+
+  // Accelerated projected gradient (Nesterov, with adaptive restart) on the coupled pairs,
+  // which converges in far fewer passes than Jacobi sweeps when clusters are large (a
+  // dense agglomerate, a dense granular flow). Start after the first sweep; each
+  // iteration is gradient_step (local; its return value summed over ranks), then
+  // advance with that global sum. dvx: increments of the current impulses, dvy: of the
+  // extrapolated ones (both 3 per particle; dvy must be current on all particles
+  // before gradient_step, dvx only for residual()).
+  void apgd_begin(const double *dvx, double *dvy, int nall);
+  double apgd_gradient_step(const double *const *v, const double *dvy, int nowned);
+  void apgd_advance(double restart_sum, double *dvx, double *dvy, const double *inv_mass, int nowned);
 
   // Position corrections that make each fresh collision act at its moment of contact:
   // the velocity change of pair k has acted for its time 'since', so particle i moves
@@ -79,6 +93,8 @@ class ContactSolver {
   std::vector<Contact> contacts_;
   std::vector<int> coupled_;        // pairs sharing a particle with another pair
   std::vector<double> change_;      // impulse changes of one sweep
+  std::vector<double> yimp_, xnew_;  // extrapolated and projected impulses (APGD)
+  double theta_ = 1.0;
 };
 
 }    // namespace wetagg

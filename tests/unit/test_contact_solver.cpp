@@ -63,7 +63,7 @@ int resolve(System &s, double e, double dt, bool contact_rule, int max_sweeps = 
   int sweeps = 0;
   solver.sweep(vp.data(), dv.data(), inv.data(), s.n());
   ++sweeps;
-  while (solver.residual(vp.data(), dv.data()) > 1e-12 && sweeps < max_sweeps) {
+  while (solver.residual(vp.data(), dv.data()) > 1e-12 * solver.largest_approach() && sweeps < max_sweeps) {
     solver.sweep(vp.data(), dv.data(), inv.data(), s.n(), true);
     ++sweeps;
   }
