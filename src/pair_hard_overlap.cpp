@@ -35,7 +35,7 @@ enum { NCOLL = 0, NFRESH, OVERLAP_SUM, NSWEEPS, NUNCONVERGED, NEXTRA };
 
 PairHardOverlap::PairHardOverlap(LAMMPS *lmp) :
     Pair(lmp), restitution(nullptr), drag_groupbits(0), rule(RULE_CONTACT), max_sweeps(100), tolerance(1e-6), comm_mode(COMM_COUNTS),
-    sweeps_done(0), unconverged_steps(0)
+    sweeps_done(0), unconverged_steps(0), cascades(0), activation(1e-9)
 {
   comm_forward = 3;
   single_enable = 0;
@@ -251,16 +251,17 @@ void PairHardOverlap::compute(int eflag, int vflag)
       const wetagg::ContactTiming timing = wetagg::contact_timing(c, dt);
       // rule contact: a fresh collision acts with the normal and centre distance of the
       // moment of contact; rule overlap (Hopkins & Louge as published): at the overlap
-      bool added;
       // a binder-held particle is not in free flight, so its collision acts at the
       // current positions (which also keeps the angular momentum of such pairs exact)
       const bool free_flight = !(drag_groupbits & (atom->mask[i] | atom->mask[j]));
+      const double e = restitution[type[i]][type[j]];
+      bool added;
       if (rule == RULE_CONTACT && timing.fresh && free_flight) {
-        added = solver.add(i, j, timing.normal, c.contact, timing.since, c.dv, rmass[i], rmass[j],
-                           restitution[type[i]][type[j]]);
+        added = solver.add(i, j, timing.normal, c.contact, timing.since, c.dv, rmass[i], rmass[j], e);
       } else {
         const double n[3] = {c.delta[0] / r, c.delta[1] / r, c.delta[2] / r};
-        added = solver.add(i, j, n, r, 0.0, c.dv, rmass[i], rmass[j], restitution[type[i]][type[j]]);
+        added = solver.add(i, j, n, r, 0.0, c.dv, rmass[i], rmass[j], e);
+        if (!added) solver.add_candidate(i, j, n, r, rmass[i], rmass[j], e);
       }
       if (!added) continue;
       // a pair with a ghost is seen on two ranks (or from both periodic images): each
@@ -276,55 +277,32 @@ void PairHardOverlap::compute(int eflag, int vflag)
     }
   }
 
-  // 2. coupling sums of owned atoms, shared with their ghosts, set the relaxation
+  // 2. solve; then overlapping pairs that those collisions pushed into approach collide
+  // in turn (later in the same step), and so on until none is left: an impact on an
+  // agglomerate travels through its contacts before the next drift
   inv_mass.resize(nall);
   for (int i = 0; i < nall; ++i) inv_mass[i] = 1.0 / rmass[i];
-  solver.coupling(nall, counts);
-  comm_mode = COMM_COUNTS;
-  wetagg::compat::forward_comm(comm, this);
-  const int multi_local = solver.set_weights(counts, inv_mass.data()) ? 1 : 0;
-  int multi = 0;
-  MPI_Allreduce(&multi_local, &multi, 1, MPI_INT, MPI_MAX, world);
-
-  // 3. sweeps until every target is met (one suffices when all contacts are binary)
   dv.assign(3 * static_cast<size_t>(nall), 0.0);
-  solver.sweep(v, dv.data(), inv_mass.data(), nlocal);
-  sweeps_done = 1;
-  double worst = 0.0;
-  if (multi) {
-    // convergence: targets met to 'tolerance' times the fastest approach of the step
-    double fastest_local = solver.largest_approach(), fastest = 0.0;
-    MPI_Allreduce(&fastest_local, &fastest, 1, MPI_DOUBLE, MPI_MAX, world);
-    const double accept = tolerance * fastest;
-    // accelerated projected gradient on the coupled pairs; the increments of the
-    // extrapolated impulses (dvy) go to the ghosts every iteration, those of the
-    // impulses themselves (dv) when the residual is checked
+  double fastest_local = solver.largest_approach(), fastest = 0.0;
+  MPI_Allreduce(&fastest_local, &fastest, 1, MPI_DOUBLE, MPI_MAX, world);
+  sweeps_done = 0;
+  bool converged = true;
+  while (true) {
+    converged = solve_contacts(nlocal, nall, tolerance * fastest);
+    // nothing collided, nothing was pushed; and a pair counts as pushed into approach only
+    // beyond what the solver tolerance leaves
+    if (sweeps_done >= max_sweeps || fastest <= 0.0) break;
     comm_mode = COMM_INCREMENTS;
     wetagg::compat::forward_comm(comm, this);
-    double local = solver.residual(v, dv.data());
-    MPI_Allreduce(&local, &worst, 1, MPI_DOUBLE, MPI_MAX, world);
-    if (worst > accept) {
-      dvy.resize(dv.size());
-      solver.apgd_begin(dv.data(), dvy.data(), nall);
-      while (sweeps_done < max_sweeps) {
-        const double part = solver.apgd_gradient_step(v, dvy.data(), nlocal);
-        double restart = 0.0;
-        MPI_Allreduce(&part, &restart, 1, MPI_DOUBLE, MPI_SUM, world);
-        solver.apgd_advance(restart, dv.data(), dvy.data(), inv_mass.data(), nlocal);
-        ++sweeps_done;
-        if (sweeps_done % 4 == 0 || sweeps_done >= max_sweeps) {
-          comm_mode = COMM_INCREMENTS;
-          wetagg::compat::forward_comm(comm, this);
-          local = solver.residual(v, dv.data());
-          MPI_Allreduce(&local, &worst, 1, MPI_DOUBLE, MPI_MAX, world);
-          if (worst <= accept) break;
-        }
-        comm_mode = COMM_EXTRAPOLATED;
-        wetagg::compat::forward_comm(comm, this);
-      }
-    }
-    if (worst > accept) ++unconverged_steps;
+    const int added_local = solver.activate(v, dv.data(), MAX(activation, tolerance) * fastest);
+    int added = 0;
+    MPI_Allreduce(&added_local, &added, 1, MPI_INT, MPI_SUM, world);
+    if (!added) break;
+    solver.begin_phase();
+    ++cascades;
   }
+  if (!converged) ++unconverged_steps;
+
   for (int i = 0; i < nlocal; ++i)
     for (int k = 0; k < 3; ++k) v[i][k] += dv[3 * i + k];
 
@@ -358,6 +336,50 @@ void PairHardOverlap::compute(int eflag, int vflag)
   // summed over ranks by compute pair, so only rank 0 reports the (global) counts
   pvector[NSWEEPS] = comm->me == 0 ? sweeps_done : 0.0;
   pvector[NUNCONVERGED] = comm->me == 0 ? static_cast<double>(unconverged_steps) : 0.0;
+}
+
+// One solve: coupling sums (shared with ghosts) set the relaxation; a first Jacobi sweep
+// gives isolated pairs their exact outcome; coupled pairs are then solved by accelerated
+// projected gradient until every target is met to 'accept' (a velocity) or the step's
+// budget of sweeps is spent. Increments of the extrapolated impulses (dvy) go to the ghosts
+// every iteration, those of the impulses (dv) when the residual is checked.
+bool PairHardOverlap::solve_contacts(int nlocal, int nall, double accept)
+{
+  double **v = atom->v;
+  solver.coupling(nall, counts);
+  comm_mode = COMM_COUNTS;
+  wetagg::compat::forward_comm(comm, this);
+  const int multi_local = solver.set_weights(counts, inv_mass.data()) ? 1 : 0;
+  int multi = 0;
+  MPI_Allreduce(&multi_local, &multi, 1, MPI_INT, MPI_MAX, world);
+  solver.sweep(v, dv.data(), inv_mass.data(), nlocal);
+  ++sweeps_done;
+  if (!multi) return true;
+
+  comm_mode = COMM_INCREMENTS;
+  wetagg::compat::forward_comm(comm, this);
+  double worst = 0.0, local = solver.residual(v, dv.data());
+  MPI_Allreduce(&local, &worst, 1, MPI_DOUBLE, MPI_MAX, world);
+  if (worst <= accept) return true;
+  dvy.resize(dv.size());
+  solver.apgd_begin(dv.data(), dvy.data(), nall);
+  while (sweeps_done < max_sweeps) {
+    const double part = solver.apgd_gradient_step(v, dvy.data(), nlocal);
+    double restart = 0.0;
+    MPI_Allreduce(&part, &restart, 1, MPI_DOUBLE, MPI_SUM, world);
+    solver.apgd_advance(restart, dv.data(), dvy.data(), inv_mass.data(), nlocal);
+    ++sweeps_done;
+    if (sweeps_done % 4 == 0 || sweeps_done >= max_sweeps) {
+      comm_mode = COMM_INCREMENTS;
+      wetagg::compat::forward_comm(comm, this);
+      local = solver.residual(v, dv.data());
+      MPI_Allreduce(&local, &worst, 1, MPI_DOUBLE, MPI_MAX, world);
+      if (worst <= accept) return true;
+    }
+    comm_mode = COMM_EXTRAPOLATED;
+    wetagg::compat::forward_comm(comm, this);
+  }
+  return false;
 }
 
 int PairHardOverlap::pack_forward_comm(int n, int *list, double *buf, int /*pbc_flag*/, int * /*pbc*/)

@@ -50,6 +50,8 @@ class PairHardOverlap : public Pair {
   enum { COMM_COUNTS, COMM_INCREMENTS, COMM_EXTRAPOLATED } comm_mode;
   int sweeps_done;                  // in the last step
   bigint unconverged_steps;         // steps that hit max_sweeps
+  bigint cascades;                  // rounds of collisions caused by other collisions
+  double activation;                // pushed-into-approach threshold, times the fastest approach
   wetagg::ContactSolver solver;
   std::vector<double> dv;           // velocity increments in a step, 3 per owned+ghost atom
   std::vector<double> dvy;          // increments of the extrapolated impulses (solver)
@@ -59,6 +61,7 @@ class PairHardOverlap : public Pair {
   wetagg::OverlapStats last_step;
 
   void allocate();
+  bool solve_contacts(int nlocal, int nall, double accept);
   void set_coeff(int ilo, int ihi, int jlo, int jhi, double e);
   void coeff_from_file(int narg, char **arg);
   std::string read_potential_text(const std::string &file);

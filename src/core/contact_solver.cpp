@@ -18,16 +18,71 @@ bool ContactSolver::add(int i, int j, const double *n, double arm, double since,
   if (c.g0 >= 0.0) return false;
   c.mu = mi * mj / (mi + mj);
   c.target = -e * c.g0;
+  c.e = e;
+  c.later = false;
   c.weight = 1.0;
   c.impulse = 0.0;
   contacts_.push_back(c);
   return true;
 }
 
+void ContactSolver::add_candidate(int i, int j, const double *n, double arm, double mi, double mj,
+                                  double e)
+{
+  Contact c;
+  c.i = i;
+  c.j = j;
+  c.arm = arm;
+  c.since = 0.0;
+  for (int k = 0; k < 3; ++k) c.n[k] = n[k];
+  c.mu = mi * mj / (mi + mj);
+  c.target = 0.0;
+  c.e = e;
+  c.later = false;
+  c.weight = 1.0;
+  c.impulse = 0.0;
+  c.g0 = 0.0;
+  candidates_.push_back(c);
+}
+
+int ContactSolver::activate(const double *const *v, const double *dv, double threshold)
+{
+  const std::size_t solved = contacts_.size();
+  auto collide_again = [&](Contact c, double g) {
+    c.g0 = g;
+    c.target = -c.e * g;
+    c.impulse = 0.0;
+    c.since = 0.0;
+    c.weight = 1.0;
+    contacts_.push_back(c);
+  };
+  for (std::size_t k = 0; k < solved; ++k) {
+    if (contacts_[k].later) continue;    // only the newest entry of a pair speaks for it
+    const double g = normal_velocity(contacts_[k], v, dv);
+    if (g < -threshold) {
+      contacts_[k].later = true;
+      collide_again(contacts_[k], g);
+      contacts_.back().later = false;
+    }
+  }
+  std::size_t keep = 0;
+  for (std::size_t q = 0; q < candidates_.size(); ++q) {
+    const double g = normal_velocity(candidates_[q], v, dv);
+    if (g < -threshold)
+      collide_again(candidates_[q], g);
+    else
+      candidates_[keep++] = candidates_[q];
+  }
+  candidates_.resize(keep);
+  next_phase_ = solved;
+  return static_cast<int>(contacts_.size() - solved);
+}
+
 void ContactSolver::coupling(int n, std::vector<double> &sums) const
 {
   sums.assign(n, 0.0);
-  for (const Contact &c : contacts_) {
+  for (std::size_t k = phase_start_; k < contacts_.size(); ++k) {
+    const Contact &c = contacts_[k];
     const double root = std::sqrt(c.mu);
     if (c.i < n) sums[c.i] += root;
     if (c.j < n) sums[c.j] += root;
@@ -39,7 +94,7 @@ bool ContactSolver::set_weights(const std::vector<double> &sums, const double *i
   // D - A diagonally dominant for the diagonal D = diag(1/w): the preconditioned
   // (Richardson) iteration contracts for every mass ratio and contact geometry
   coupled_.clear();
-  for (std::size_t k = 0; k < contacts_.size(); ++k) {
+  for (std::size_t k = phase_start_; k < contacts_.size(); ++k) {
     Contact &c = contacts_[k];
     const double root = std::sqrt(c.mu);
     const double others_i = std::max(0.0, sums[c.i] - root), others_j = std::max(0.0, sums[c.j] - root);
@@ -68,10 +123,10 @@ void ContactSolver::sweep(const double *const *v, double *dv, const double *inv_
                           bool coupled_only)
 {
   // all corrections from the same velocities, applied afterwards (Jacobi)
-  const std::size_t n = coupled_only ? coupled_.size() : contacts_.size();
+  const std::size_t n = coupled_only ? coupled_.size() : contacts_.size() - phase_start_;
   change_.resize(n);
   for (std::size_t q = 0; q < n; ++q) {
-    Contact &c = contacts_[coupled_only ? coupled_[q] : q];
+    Contact &c = contacts_[coupled_only ? coupled_[q] : phase_start_ + q];
     const double g = normal_velocity(c, v, dv);
     const double updated = std::max(0.0, c.impulse + c.weight * c.mu * (c.target - g));
     change_[q] = updated - c.impulse;
@@ -79,7 +134,7 @@ void ContactSolver::sweep(const double *const *v, double *dv, const double *inv_
   }
   for (std::size_t q = 0; q < n; ++q) {
     if (change_[q] == 0.0) continue;
-    const Contact &c = contacts_[coupled_only ? coupled_[q] : q];
+    const Contact &c = contacts_[coupled_only ? coupled_[q] : phase_start_ + q];
     const double pi = change_[q] * inv_mass[c.i], pj = change_[q] * inv_mass[c.j];
     if (c.i < nowned)
       for (int d = 0; d < 3; ++d) dv[3 * c.i + d] += pi * c.n[d];

@@ -39,6 +39,8 @@ struct Contact {
   double weight;      // relaxation w_k, set by ContactSolver::set_weights
   double impulse;     // accumulated impulse P_k >= 0 along n
   double g0;          // normal relative velocity before the collisions (< 0)
+  double e;           // restitution of the pair
+  bool later;         // the pair collided again in a later phase (a newer entry follows)
 };
 
 class ContactSolver {
@@ -47,7 +49,28 @@ class ContactSolver {
   // whether it was added. v_rel = v_i - v_j; arm and since as in Contact.
   bool add(int i, int j, const double *n, double arm, double since, const double *v_rel, double mi,
            double mj, double e);
-  void clear() { contacts_.clear(); }
+  void clear()
+  {
+    contacts_.clear();
+    candidates_.clear();
+    phase_start_ = next_phase_ = 0;
+  }
+
+  // An overlapping pair that does not approach now but may be pushed into approach by
+  // the other collisions of the step (a persistent contact in an agglomerate, a pair just
+  // bounced apart); 'e' is the restitution to use if that happens.
+  void add_candidate(int i, int j, const double *n, double arm, double mi, double mj, double e);
+
+  // After the contacts are solved: every overlapping pair (candidate, or contact solved
+  // before) whose normal relative velocity is now below -threshold collides again, later
+  // in the same step: it starts a new phase with target -e g at that moment. Only the new
+  // phase's pairs are solved next (the earlier impulses stay), so every phase is a
+  // simultaneous problem from its own starting velocities: dissipative, exact at e = 1.
+  // Returns how many were added; the caller then solves again.
+  int activate(const double *const *v, const double *dv, double threshold);
+  // Starts the phase prepared by activate(). On several ranks, call it on every rank as
+  // soon as any rank added a pair, so all ranks freeze the same earlier impulses.
+  void begin_phase() { phase_start_ = next_phase_; }
   std::vector<Contact> &contacts() { return contacts_; }
 
   // Per particle (below 'n') the sum S_i of sqrt(mu) over its contacts seen here.
@@ -91,6 +114,9 @@ class ContactSolver {
   double normal_velocity(const Contact &c, const double *const *v, const double *dv) const;
   double violation(const Contact &c, double g) const;
   std::vector<Contact> contacts_;
+  std::vector<Contact> candidates_;  // overlapping, not (yet) approaching
+  std::size_t phase_start_ = 0;     // contacts of the current phase start here
+  std::size_t next_phase_ = 0;
   std::vector<int> coupled_;        // pairs sharing a particle with another pair
   std::vector<double> change_;      // impulse changes of one sweep
   std::vector<double> yimp_, xnew_;  // extrapolated and projected impulses (APGD)
