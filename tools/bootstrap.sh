@@ -28,7 +28,7 @@ die() { printf '[bootstrap] ERROR: %s\n' "$*" >&2; exit 1; }
 sudo_() { if [ "$(id -u)" = 0 ]; then "$@"; else sudo "$@"; fi; }
 
 install_packages() {
-  local pkgs=(build-essential cmake dpkg-dev libopenmpi-dev openmpi-bin libeigen3-dev
+  local pkgs=(build-essential cmake dpkg-dev xz-utils libopenmpi-dev openmpi-bin libeigen3-dev
               libgtest-dev python3 python3-numpy python3-matplotlib)
   local missing=()
   for p in "${pkgs[@]}"; do
