@@ -116,7 +116,7 @@ double FixBinderStokes::relaxation_time(int i) const
 {
   if (tau > 0.0) return tau;
   // Stokes: tau = m_bare / (3 pi mu d); the masses include the binder's beta
-  const double m = atom->rmass ? atom->rmass[i] : atom->mass[atom->type[i]];
+  const double m = wetagg::atom_mass(atom, i);
   return (m / beta) / (3.0 * M_PI * viscosity * 2.0 * atom->radius[i]);
 }
 
@@ -137,7 +137,7 @@ void FixBinderStokes::initial_integrate(int)
     domain->unmap(x[i], image[i], xu);
     wetagg::image_velocity_offset(domain, image[i], off);
     for (int k = 0; k < 3; ++k) vu[k] = v[i][k] + off[k];
-    frame.add(atom->rmass ? atom->rmass[i] : atom->mass[atom->type[i]], xu, vu);
+    frame.add(wetagg::atom_mass(atom, i), xu, vu);
   }
   double all[wetagg::RigidFrame::NSUMS];
   MPI_Allreduce(frame.sums(), all, wetagg::RigidFrame::NSUMS, MPI_DOUBLE, MPI_SUM, world);
@@ -176,7 +176,7 @@ void FixBinderStokes::initial_integrate(int)
       r[k] = xu[k] - c[k];
     }
     for (int k = 0; k < 3; ++k) rr[k] = rot[k][0] * r[0] + rot[k][1] * r[1] + rot[k][2] * r[2];
-    const double m = atom->rmass ? atom->rmass[i] : atom->mass[atom->type[i]];
+    const double m = wetagg::atom_mass(atom, i);
     const double ur2 = ur[0] * ur[0] + ur[1] * ur[1] + ur[2] * ur[2];
     lost += 0.5 * m * ur2 * (1.0 - step.decay * step.decay);
     const double wr[3] = {w[1] * rr[2] - w[2] * rr[1], w[2] * rr[0] - w[0] * rr[2],

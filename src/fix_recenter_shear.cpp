@@ -27,6 +27,7 @@
 #include "domain.h"
 #include "error.h"
 #include "group.h"
+#include "lees_edwards.h"
 #include "update.h"
 
 #include <cmath>
@@ -96,7 +97,7 @@ void FixRecenterShear::recenter()
   double local[4] = {0, 0, 0, 0}, xu[3];
   for (int i = 0; i < nlocal; ++i) {
     if (!(mask[i] & groupbit)) continue;
-    const double m = atom->rmass ? atom->rmass[i] : atom->mass[atom->type[i]];
+    const double m = wetagg::atom_mass(atom, i);
     domain->unmap(x[i], image[i], xu);
     local[0] += m;
     for (int k = 0; k < 3; ++k) local[1 + k] += m * xu[k];

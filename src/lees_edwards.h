@@ -8,10 +8,17 @@
 #ifndef WETAGG_LEES_EDWARDS_H
 #define WETAGG_LEES_EDWARDS_H
 
+#include "atom.h"
 #include "domain.h"
 #include "lmptype.h"
 
 namespace wetagg {
+
+// mass of atom i, per atom (atom_style sphere) or per type
+inline double atom_mass(const LAMMPS_NS::Atom *atom, int i)
+{
+  return atom->rmass ? atom->rmass[i] : atom->mass[atom->type[i]];
+}
 
 // velocity offset of the unwrapped atom with image flags 'image'
 inline void image_velocity_offset(const LAMMPS_NS::Domain *domain, LAMMPS_NS::imageint image,

@@ -33,15 +33,12 @@ template <class T> void *make_pair(LAMMPS *lmp)
 {
   return new T(lmp);
 }
-template <class T> void *make_compute(LAMMPS *lmp, int argc, char **argv)
-{
-  return new T(lmp, argc, argv);
-}
 template <class T> void *make_command(LAMMPS *lmp)
 {
   return new T(lmp);
 }
-template <class T> void *make_fix(LAMMPS *lmp, int argc, char **argv)
+// fixes and computes take their arguments
+template <class T> void *make_with_args(LAMMPS *lmp, int argc, char **argv)
 {
   return new T(lmp, argc, argv);
 }
@@ -88,19 +85,19 @@ extern "C" void lammpsplugin_init(void *lmpptr, void *handle, void *regfunc)
                  (void *) &make_pair<PairHardOverlap>, false);
   register_style(reg, handle, lmpptr, "fix", "hard/overlap/stats",
                  "overlap-at-detection statistics and time-step set point for hard/overlap",
-                 (void *) &make_fix<FixHardOverlapStats>, true);
+                 (void *) &make_with_args<FixHardOverlapStats>, true);
   register_style(reg, handle, lmpptr, "fix", "WETAGG/FLIPGUARD",
                  "internal: neighbor rebuilds around box flips for Lees-Edwards velocities",
-                 (void *) &make_fix<FixFlipGuard>, true);
+                 (void *) &make_with_args<FixFlipGuard>, true);
   register_style(reg, handle, lmpptr, "fix", "binder/stokes",
                  "Stokes drag of a binder relative to the agglomerate's rigid-body motion",
-                 (void *) &make_fix<FixBinderStokes>, true);
+                 (void *) &make_with_args<FixBinderStokes>, true);
   register_style(reg, handle, lmpptr, "fix", "recenter/shear",
                  "holds a group's centre of mass at the box centre in Lees-Edwards shear",
-                 (void *) &make_fix<FixRecenterShear>, true);
+                 (void *) &make_with_args<FixRecenterShear>, true);
   register_style(reg, handle, lmpptr, "compute", "agglomerate",
                  "major axis, elongation, orientation and gyration of a group",
-                 (void *) &make_compute<ComputeAgglomerate>, true);
+                 (void *) &make_with_args<ComputeAgglomerate>, true);
   register_style(reg, handle, lmpptr, "command", "wetagg", "reports the loaded WETAGG package",
                  (void *) &make_command<WetaggInfo>, false);
 }

@@ -101,6 +101,16 @@ class Checks:
         sys.exit(1 if self.failed or not self.passed else 0)
 
 
+def expect_error(checks, name, deck, needle):
+    """A bad input must stop lmp with an ERROR naming the problem, never crash it."""
+    rc, out, _ = run_lmp(deck, timeout=120)
+    crashed = any(s in out for s in ("Segmentation", "signal", "core dumped", "terminate called"))
+    ok = rc != 0 and "ERROR" in out and needle in out and not crashed
+    if not ok:
+        print(out[-2500:])
+    checks.check(ok, f"{name}: exit {rc}, message contains '{needle}'")
+
+
 PREAMBLE = """plugin load ${plugin}
 wetagg
 """

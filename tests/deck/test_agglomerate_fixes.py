@@ -4,7 +4,7 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-from wetagg_testlib import PREAMBLE, Checks, run_lmp, run_ok, thermo  # noqa: E402
+from wetagg_testlib import PREAMBLE, Checks, expect_error, run_ok, thermo  # noqa: E402
 
 c = Checks()
 
@@ -111,38 +111,30 @@ for np_ in (1, 2):
             f"(box 24) while the window moved by up to {moved:.3f}")
 
 
-def expect_error(name, deck, needle):
-    rc, out, _ = run_lmp(deck, timeout=120)
-    crashed = any(s in out for s in ("Segmentation", "signal", "core dumped"))
-    ok = rc != 0 and "ERROR" in out and needle in out and not crashed
-    if not ok:
-        print(out[-2000:])
-    c.check(ok, f"{name}: exit {rc}, message contains '{needle}'")
-
 
 base = cluster_deck(dim=2, run="run 10")
-expect_error("non-positive tau", base.replace("binder/stokes tau 0.02", "binder/stokes tau 0"), "tau 0 must be positive")
-expect_error("negative viscosity", base.replace("binder/stokes tau 0.02", "binder/stokes viscosity -1"),
+expect_error(c, "non-positive tau", base.replace("binder/stokes tau 0.02", "binder/stokes tau 0"), "tau 0 must be positive")
+expect_error(c, "negative viscosity", base.replace("binder/stokes tau 0.02", "binder/stokes viscosity -1"),
              "viscosity -1 must be positive")
-expect_error("beta below 1", base.replace("binder/stokes tau 0.02", "binder/stokes viscosity 1 beta 0.9"),
+expect_error(c, "beta below 1", base.replace("binder/stokes tau 0.02", "binder/stokes viscosity 1 beta 0.9"),
              "beta 0.9 must be at least 1")
-expect_error("beta with tau", base.replace("binder/stokes tau 0.02", "binder/stokes tau 0.02 beta 1.1"),
+expect_error(c, "beta with tau", base.replace("binder/stokes tau 0.02", "binder/stokes tau 0.02 beta 1.1"),
              "beta only enters tau from the viscosity")
-expect_error("neither tau nor viscosity", base.replace("binder/stokes tau 0.02", "binder/stokes"),
+expect_error(c, "neither tau nor viscosity", base.replace("binder/stokes tau 0.02", "binder/stokes"),
              "needs exactly one of")
-expect_error("unknown keyword", base.replace("binder/stokes tau 0.02", "binder/stokes tau 0.02 drag 3"),
+expect_error(c, "unknown keyword", base.replace("binder/stokes tau 0.02", "binder/stokes tau 0.02 drag 3"),
              "Unknown fix binder/stokes keyword 'drag'")
-expect_error("unknown group", base.replace("fix drag all binder/stokes", "fix drag nosuch binder/stokes"),
+expect_error(c, "unknown group", base.replace("fix drag all binder/stokes", "fix drag nosuch binder/stokes"),
              "nosuch")
-expect_error("empty group", base.replace("fix drag all binder/stokes", "group none empty\nfix drag none binder/stokes"),
+expect_error(c, "empty group", base.replace("fix drag all binder/stokes", "group none empty\nfix drag none binder/stokes"),
              "group none is empty")
-expect_error("double integration", base.replace("fix drag all binder/stokes tau 0.02",
+expect_error(c, "double integration", base.replace("fix drag all binder/stokes tau 0.02",
                                                 "fix drag all binder/stokes tau 0.02\nfix nve all nve"),
              "also moves")
-expect_error("recenter without Lees-Edwards box", base.replace("run 10", "fix c all recenter/shear\nrun 10"),
+expect_error(c, "recenter without Lees-Edwards box", base.replace("run 10", "fix c all recenter/shear\nrun 10"),
              "needs a Lees-Edwards box")
-expect_error("recenter with arguments", base.replace("run 10", "fix c all recenter/shear 1\nrun 10"),
+expect_error(c, "recenter with arguments", base.replace("run 10", "fix c all recenter/shear 1\nrun 10"),
              "takes no arguments")
-expect_error("compute agglomerate bad d0", base.replace("run 10", "compute s all agglomerate d0 -1\nrun 10"),
+expect_error(c, "compute agglomerate bad d0", base.replace("run 10", "compute s all agglomerate d0 -1\nrun 10"),
              "d0 -1 must be positive")
 c.finish()

@@ -3,19 +3,10 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-from wetagg_testlib import PREAMBLE, Checks, gas_deck, run_lmp  # noqa: E402
+from wetagg_testlib import PREAMBLE, Checks, expect_error, run_lmp  # noqa: E402
 
 c = Checks()
 
-
-def expect_error(name, deck, needle):
-    rc, out, _ = run_lmp(deck, timeout=120)
-    crashed = any(s in out for s in ("Segmentation", "signal", "core dumped", "terminate called"))
-    has = "ERROR" in out and needle in out
-    ok = rc != 0 and has and not crashed
-    if not ok:
-        print(out[-2500:])
-    c.check(ok, f"{name}: exit {rc}, message contains '{needle}'")
 
 
 def with_pair(lines, atom_style="sphere", comm="comm_modify vel yes", ntypes=1, run="run 10"):
@@ -33,59 +24,59 @@ fix 1 all nve
 """
 
 
-expect_error("pair_style with a stray argument", with_pair("pair_style hard/overlap 2.5\npair_coeff * * 0.5"),
+expect_error(c, "pair_style with a stray argument", with_pair("pair_style hard/overlap 2.5\npair_coeff * * 0.5"),
              "Unknown pair style hard/overlap keyword '2.5'")
-expect_error("pair_style keyword without value", with_pair("pair_style hard/overlap sweeps\npair_coeff * * 0.5"),
+expect_error(c, "pair_style keyword without value", with_pair("pair_style hard/overlap sweeps\npair_coeff * * 0.5"),
              "keyword 'sweeps' needs a value")
-expect_error("pair_style unknown rule", with_pair("pair_style hard/overlap rule sticky\npair_coeff * * 0.5"),
+expect_error(c, "pair_style unknown rule", with_pair("pair_style hard/overlap rule sticky\npair_coeff * * 0.5"),
              "rule 'sticky' is not 'contact' or 'overlap'")
-expect_error("pair_style sweeps below 1", with_pair("pair_style hard/overlap sweeps 0\npair_coeff * * 0.5"),
+expect_error(c, "pair_style sweeps below 1", with_pair("pair_style hard/overlap sweeps 0\npair_coeff * * 0.5"),
              "sweeps 0 must be at least 1")
-expect_error("pair_style tolerance out of range", with_pair("pair_style hard/overlap tolerance 2\npair_coeff * * 0.5"),
+expect_error(c, "pair_style tolerance out of range", with_pair("pair_style hard/overlap tolerance 2\npair_coeff * * 0.5"),
              "tolerance 2 must lie in (0,1)")
-expect_error("pair_style non-numeric sweeps", with_pair("pair_style hard/overlap sweeps many\npair_coeff * * 0.5"),
+expect_error(c, "pair_style non-numeric sweeps", with_pair("pair_style hard/overlap sweeps many\npair_coeff * * 0.5"),
              "many")
-expect_error("pair_coeff with too few arguments", with_pair("pair_style hard/overlap\npair_coeff 1 1"),
+expect_error(c, "pair_coeff with too few arguments", with_pair("pair_style hard/overlap\npair_coeff 1 1"),
              "expects 'I J e'")
-expect_error("pair_coeff with too many arguments", with_pair("pair_style hard/overlap\npair_coeff 1 1 0.5 0.1"),
+expect_error(c, "pair_coeff with too many arguments", with_pair("pair_style hard/overlap\npair_coeff 1 1 0.5 0.1"),
              "expects 'I J e'")
-expect_error("restitution above 1", with_pair("pair_style hard/overlap\npair_coeff 1 1 1.5"),
+expect_error(c, "restitution above 1", with_pair("pair_style hard/overlap\npair_coeff 1 1 1.5"),
              "restitution 1.5 is outside [0,1]")
-expect_error("restitution below 0", with_pair("pair_style hard/overlap\npair_coeff 1 1 -0.2"),
+expect_error(c, "restitution below 0", with_pair("pair_style hard/overlap\npair_coeff 1 1 -0.2"),
              "restitution -0.2 is outside [0,1]")
-expect_error("non-numeric restitution", with_pair("pair_style hard/overlap\npair_coeff 1 1 abc"),
+expect_error(c, "non-numeric restitution", with_pair("pair_style hard/overlap\npair_coeff 1 1 abc"),
              "abc")
-expect_error("type out of range", with_pair("pair_style hard/overlap\npair_coeff 1 3 0.5"),
+expect_error(c, "type out of range", with_pair("pair_style hard/overlap\npair_coeff 1 3 0.5"),
              "3")
-expect_error("missing comm_modify vel yes", with_pair("pair_style hard/overlap\npair_coeff * * 0.5", comm=""),
+expect_error(c, "missing comm_modify vel yes", with_pair("pair_style hard/overlap\npair_coeff * * 0.5", comm=""),
              "comm_modify vel yes")
-expect_error("atom style without diameters", with_pair("mass * 1.0\npair_style hard/overlap\npair_coeff * * 0.5",
+expect_error(c, "atom style without diameters", with_pair("mass * 1.0\npair_style hard/overlap\npair_coeff * * 0.5",
                                                          atom_style="atomic"),
              "atom_style sphere")
-expect_error("coefficient I,J missing (no mixing)",
+expect_error(c, "coefficient I,J missing (no mixing)",
              with_pair("pair_style hard/overlap\npair_coeff 1 1 0.5\npair_coeff 2 2 0.5", ntypes=2),
              "atom types 1 and 2 is not set")
-expect_error("coefficient I,I missing",
+expect_error(c, "coefficient I,I missing",
              with_pair("pair_style hard/overlap\npair_coeff 1 1 0.5", ntypes=2), "pair coeffs are not set")
-expect_error("unknown material in file",
+expect_error(c, "unknown material in file",
              with_pair("pair_style hard/overlap\npair_coeff * * wetagg_table2.restitution granular glass", ntypes=2),
              "no restitution for materials 'granular' and 'glass'")
-expect_error("wrong number of material names",
+expect_error(c, "wrong number of material names",
              with_pair("pair_style hard/overlap\npair_coeff * * wetagg_table2.restitution granular", ntypes=2),
              "one material name per atom type")
-expect_error("missing restitution file",
+expect_error(c, "missing restitution file",
              with_pair("pair_style hard/overlap\npair_coeff * * no_such_file.restitution granular"),
              "no_such_file.restitution")
-expect_error("stats fix without hard/overlap",
+expect_error(c, "stats fix without hard/overlap",
              with_pair("pair_style zero 1.0\npair_coeff * *\ncomm_modify vel yes\nfix s all hard/overlap/stats"),
              "requires pair style hard/overlap")
-expect_error("stats fix target out of range",
+expect_error(c, "stats fix target out of range",
              with_pair("pair_style hard/overlap\npair_coeff * * 0.5\nfix s all hard/overlap/stats target 0.7"),
              "target 0.7 must lie in (0, 0.5)")
-expect_error("stats fix growth not above 1",
+expect_error(c, "stats fix growth not above 1",
              with_pair("pair_style hard/overlap\npair_coeff * * 0.5\nfix s all hard/overlap/stats growth 1"),
              "growth 1 must be larger than 1")
-expect_error("stats fix unknown keyword",
+expect_error(c, "stats fix unknown keyword",
              with_pair("pair_style hard/overlap\npair_coeff * * 0.5\nfix s all hard/overlap/stats goal 0.1"),
              "Unknown fix hard/overlap/stats keyword: goal")
 
