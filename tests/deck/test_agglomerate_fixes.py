@@ -1,10 +1,11 @@
 """fix binder/stokes and fix recenter/shear: conservation, exact relaxation, recentring,
 MPI independence, bad input. A cluster of disks (2D) or spheres (3D) held by a binder."""
 import os
+import re
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-from wetagg_testlib import PREAMBLE, Checks, expect_error, run_ok, thermo  # noqa: E402
+from wetagg_testlib import PREAMBLE, SOURCE, Checks, expect_error, run_ok, thermo  # noqa: E402
 
 c = Checks()
 
@@ -110,6 +111,56 @@ for np_ in (1, 2):
             f"recenter/shear, {np_} ranks: centre of mass within {worst:.1e} of the box centre "
             f"(box 24) while the window moved by up to {moved:.3f}")
 
+
+# restart: the binder's rotation count and the recentring's frame survive write/read_restart,
+# and the continued run matches the uninterrupted one
+first = """variable sx atom -0.3*y
+variable sy atom 0.3*x
+velocity all set v_sx v_sy NULL sum yes
+fix centre all recenter/shear
+run 200
+write_restart agg.restart
+dump d all custom 200 final.dump id x y vx vy
+dump_modify d sort id format float %20.15g
+thermo_style custom step f_drag[2] f_centre[1]
+thermo_modify format float %22.15e
+run 200"""
+out1, wr = run_ok(cluster_deck(dim=2, e="0.5", box="prism", shear=True, run=first))
+ref = dump(wr)
+second = PREAMBLE + """
+read_restart agg.restart
+comm_modify vel yes
+pair_style hard/overlap tolerance 1e-10 sweeps 1000
+pair_coeff * * 0.5
+neighbor 0.3 bin
+neigh_modify delay 0 every 1 check yes
+fix shear all deform 1 xy erate 0.5 remap v flip yes
+fix drag all binder/stokes tau 0.02
+fix 2d all enforce2d
+fix centre all recenter/shear
+timestep 0.01
+dump d all custom 200 final.dump id x y vx vy
+dump_modify d sort id format float %20.15g
+thermo_style custom step f_drag[2] f_centre[1]
+thermo_modify format float %22.15e
+run 200"""
+out2, _ = run_ok(second, workdir=wr)
+got = dump(wr)
+d = max(abs(x - y) for i in ref for x, y in zip(ref[i], got[i]))
+r1, r2 = thermo(out1)[-1], thermo(out2)[-1]
+c.check(d < 1e-8 and abs(r1["f_drag[2]"]) > 0.05 and abs(r1["f_drag[2]"] - r2["f_drag[2]"]) < 1e-10 and abs(r1["f_centre[1]"] - r2["f_centre[1]"]) < 1e-10,
+        f"restart of binder/stokes + recenter/shear: trajectories differ by {d:.1e}, rotations "
+        f"{r1['f_drag[2]']:.6f} vs {r2['f_drag[2]']:.6f}, total shift {r1['f_centre[1]']:.6f} vs {r2['f_centre[1]']:.6f}")
+
+# the 3D example runs: agglomerate held at the centre, round, turning clockwise
+with open(os.path.join(SOURCE, "examples", "agglomerate-3d", "in.agglomerate-3d")) as fh:
+    deck3 = fh.read()
+out3, _ = run_ok(deck3, variables={"strain": 2})
+m = re.search(r"WETAGG done time \S+ E (\S+) aspect \S+ rotations (\S+) com (\S+) (\S+) (\S+)", out3)
+E3, rot3 = float(m.group(1)), float(m.group(2))
+off = max(abs(float(m.group(k)) - 8.0) for k in (3, 4, 5))
+c.check(abs(E3 - 1.0) < 0.05 and rot3 < 0.0 and off < 1e-6,
+        f"3D example, 2 strain units: E {E3:.4f}, rotations {rot3:.4f}, centre of mass off by {off:.1e}")
 
 
 base = cluster_deck(dim=2, run="run 10")
