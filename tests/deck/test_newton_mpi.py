@@ -67,6 +67,27 @@ run 8000
     return res
 
 
+# the per-atom collisional stress (compute stress/atom) sums to the global virial
+peratom = """compute sa all stress/atom NULL virial
+compute sasum all reduce sum c_sa[1] c_sa[2] c_sa[4]
+compute pc all pressure NULL virial
+variable vol equal vol
+variable rxx equal -c_sasum[1]/(c_pc[1]*v_vol+1e-300)
+variable ryy equal -c_sasum[2]/(c_pc[2]*v_vol+1e-300)
+variable rxy equal -c_sasum[3]/(c_pc[4]*v_vol-1e-300)
+thermo_style custom step c_pc[1] v_rxx v_ryy v_rxy
+thermo_modify format float %20.15g
+thermo 50
+run 300"""
+for newton in ("on", "off"):
+    for np_ in (1, 2):
+        out, _ = run_ok(gas_deck(nx=24, ny=24, spacing=1.2, newton=newton, deform=True, e="0.8", run=peratom),
+                        nprocs=np_)
+        rows = [r for r in thermo(out) if r["c_pc[1]"] != 0.0]
+        worst = max(abs(r[k] - 1.0) for r in rows for k in ("v_rxx", "v_ryy", "v_rxy"))
+        c.check(len(rows) > 3 and worst < 1e-9,
+                f"compute stress/atom sums to the pair virial (newton {newton}, {np_} ranks): worst ratio error {worst:.1e}")
+
 s1, s2 = stresses(1), stresses(2)
 names = ["kin xx", "kin yy", "kin xy", "coll xx", "coll yy", "coll xy"]
 for n, (m1, e1), (m2, e2) in zip(names, s1, s2):
