@@ -266,14 +266,7 @@ void PairHardOverlap::compute(int eflag, int vflag)
       if (!added) continue;
       // a pair with a ghost is seen on two ranks (or from both periodic images): each
       // sighting counts one half
-      const double w = j < nlocal ? 1.0 : 0.5;
-      last_step.collisions += w;
-      if (timing.fresh) {
-        const double overlap = (c.contact - r) / c.contact;
-        last_step.fresh += w;
-        last_step.overlap_sum += w * overlap;
-        last_step.overlap_max = MAX(last_step.overlap_max, overlap);
-      }
+      last_step.add_collision(timing.fresh, (c.contact - r) / c.contact, j < nlocal ? 1.0 : 0.5);
     }
   }
 

@@ -11,12 +11,13 @@ struct OverlapStats {
   double overlap_sum = 0.0;   // sum of fresh overlaps (fraction of contact distance)
   double overlap_max = 0.0;   // largest fresh overlap
 
-  void add_collision(bool is_fresh, double overlap)
+  // weight: 1, or 1/2 for a pair seen twice (from each rank or periodic image)
+  void add_collision(bool is_fresh, double overlap, double weight = 1.0)
   {
-    collisions += 1.0;
+    collisions += weight;
     if (!is_fresh) return;
-    fresh += 1.0;
-    overlap_sum += overlap;
+    fresh += weight;
+    overlap_sum += weight * overlap;
     if (overlap > overlap_max) overlap_max = overlap;
   }
   void merge(const OverlapStats &o)
