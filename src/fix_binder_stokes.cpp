@@ -21,26 +21,31 @@
 #include "core/rigid_frame.h"
 #include "domain.h"
 #include "error.h"
+#include "force.h"
 #include "group.h"
 #include "lees_edwards.h"
 #include "modify.h"
+#include "neigh_list.h"
+#include "pair.h"
 #include "update.h"
 #include "utils.h"
 
 #include <cmath>
 #include <cstring>
+#include <vector>
 
 using namespace LAMMPS_NS;
 using namespace FixConst;
 
 FixBinderStokes::FixBinderStokes(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), tau(0.0), viscosity(0.0), beta(1.0), dissipated(0.0), rotations(0.0),
-    omega_z(0.0), group_mass(0.0)
+    omega_z(0.0), group_mass(0.0), capture_contacts(0), capture_type(0), release_bits(0),
+    captured(0.0), centre{0.0, 0.0, 0.0}
 {
   time_integrate = 1;
   scalar_flag = 1;
   vector_flag = 1;
-  size_vector = 4;
+  size_vector = 5;
   global_freq = 1;
   extscalar = 1;
   extvector = 0;
@@ -48,7 +53,20 @@ FixBinderStokes::FixBinderStokes(LAMMPS *lmp, int narg, char **arg) :
   dynamic_group_allow = 1;
 
   bool beta_given = false;
-  for (int iarg = 3; iarg < narg; iarg += 2) {
+  for (int iarg = 3; iarg < narg;) {
+    if (strcmp(arg[iarg], "capture") == 0) {
+      if (iarg + 3 > narg)
+        error->all(FLERR, "Fix {} keyword 'capture' needs two values: contacts and type", style);
+      capture_contacts = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
+      capture_type = utils::inumeric(FLERR, arg[iarg + 2], false, lmp);
+      if (capture_contacts < 1)
+        error->all(FLERR, "Fix {} capture contacts {} must be at least 1", style, arg[iarg + 1]);
+      if (capture_type < 1 || capture_type > atom->ntypes)
+        error->all(FLERR, "Fix {} capture type {} is not an atom type (1-{})", style, arg[iarg + 2],
+                   atom->ntypes);
+      iarg += 3;
+      continue;
+    }
     if (iarg + 2 > narg) error->all(FLERR, "Fix {} keyword '{}' needs a value", style, arg[iarg]);
     const double value = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
     if (strcmp(arg[iarg], "tau") == 0) {
@@ -65,20 +83,26 @@ FixBinderStokes::FixBinderStokes(LAMMPS *lmp, int narg, char **arg) :
       beta = value;
       beta_given = true;
     } else {
-      error->all(FLERR, "Unknown fix {} keyword '{}' (expected tau, viscosity or beta)", style,
-                 arg[iarg]);
+      error->all(FLERR, "Unknown fix {} keyword '{}' (expected tau, viscosity, beta or capture)",
+                 style, arg[iarg]);
     }
+    iarg += 2;
   }
   if ((tau > 0.0) == (viscosity > 0.0))
     error->all(FLERR, "Fix {} needs exactly one of 'tau T' or 'viscosity MU'", style);
   if (beta_given && tau > 0.0)
     error->all(FLERR, "Fix {} beta only enters tau from the viscosity; with 'tau' give the "
                "enhanced masses with 'set ... mass' and drop beta", style);
+  if (capture_contacts) {
+    // captured atoms must reach the ghosts (mask, type) before the next collisions
+    force_reneighbor = 1;
+    next_reneighbor = -1;
+  }
 }
 
 int FixBinderStokes::setmask()
 {
-  return INITIAL_INTEGRATE;
+  return capture_contacts ? (INITIAL_INTEGRATE | END_OF_STEP) : INITIAL_INTEGRATE;
 }
 
 void FixBinderStokes::init()
@@ -90,9 +114,12 @@ void FixBinderStokes::init()
 
   // the fix moves its atoms itself: no other integrator may move them too
   const int *mask = atom->mask;
+  release_bits = 0;
   for (int f = 0; f < modify->nfix; ++f) {
     Fix *other = modify->fix[f];
     if (other == this || !other->time_integrate) continue;
+    // (one on group all would also move the members: an error below)
+    if (capture_contacts) release_bits |= other->groupbit;
     int local = 0;
     for (int i = 0; i < atom->nlocal; ++i)
       if ((mask[i] & groupbit) && (mask[i] & other->groupbit)) ++local;
@@ -107,6 +134,8 @@ void FixBinderStokes::init()
 
 void FixBinderStokes::setup(int)
 {
+  if (capture_contacts && !force->pair_match("hard/overlap", 1))
+    error->all(FLERR, "Fix {} capture needs pair_style hard/overlap (its contact list)", style);
   group_mass = group->mass(igroup);
 }
 
@@ -144,6 +173,7 @@ void FixBinderStokes::initial_integrate(int)
   for (int k = 0; k < wetagg::RigidFrame::NSUMS; ++k) frame.sums()[k] = all[k];
   frame.solve(dim);
   const double *w = frame.omega(), *V = frame.velocity(), *c = frame.com();
+  for (int k = 0; k < 3; ++k) centre[k] = c[k];
 
   // rotation by |omega| dt about omega (Rodrigues), the exact rigid motion of a step
   const double wn = std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
@@ -207,6 +237,7 @@ double FixBinderStokes::compute_vector(int n)
     case 1: return rotations;
     case 2: return omega_z;
     case 3: return group_mass;
+    case 4: return captured;
     default: return 0.0;
   }
 }
@@ -215,10 +246,10 @@ void FixBinderStokes::write_restart(FILE *fp)
 {
   double all = compute_scalar();
   if (comm->me == 0) {
-    const double list[2] = {all, rotations};
+    const double list[3] = {all, rotations, captured};
     const int size = sizeof(list);
     fwrite(&size, sizeof(int), 1, fp);
-    fwrite(list, sizeof(double), 2, fp);
+    fwrite(list, sizeof(double), 3, fp);
   }
 }
 
@@ -227,4 +258,62 @@ void FixBinderStokes::restart(char *buf)
   const auto list = reinterpret_cast<double *>(buf);
   dissipated = comm->me == 0 ? list[0] : 0.0;    // a per-rank sum: keep the total on rank 0
   rotations = list[1];
+  captured = list[2];
+}
+
+/* ----------------------------------------------------------------------
+   Capture (not in the paper, which mentions it without a rule): after the step's
+   collisions, a dry atom that overlaps at least capture_contacts members is wetted by the
+   binder and joins the agglomerate. It keeps its velocity and mass (momentum is conserved;
+   the drag then removes its motion relative to the frame), takes capture_type (so the
+   pair coefficients of binder pairs apply to it) and leaves the groups of the other
+   integrators. Counted over the pair style's newton-off list: a pair with a ghost is also
+   listed by the ghost's owner, so each owned end is counted exactly once.
+------------------------------------------------------------------------- */
+
+void FixBinderStokes::end_of_step()
+{
+  const int now = capture_dry_atoms();
+  int total = 0;
+  MPI_Allreduce(&now, &total, 1, MPI_INT, MPI_SUM, world);
+  if (!total) return;
+  captured += total;
+  group_mass = group->mass(igroup);
+  next_reneighbor = update->ntimestep + 1;
+}
+
+int FixBinderStokes::capture_dry_atoms()
+{
+  NeighList *list = force->pair->list;
+  double **x = atom->x;
+  int *mask = atom->mask, *type = atom->type;
+  const double *radius = atom->radius;
+  const int nlocal = atom->nlocal;
+  std::vector<int> touching(nlocal, 0);
+  for (int ii = 0; ii < list->inum; ++ii) {
+    const int i = list->ilist[ii];
+    const bool wet_i = mask[i] & groupbit;
+    const int *jlist = list->firstneigh[i];
+    for (int jj = 0; jj < list->numneigh[i]; ++jj) {
+      const int j = jlist[jj] & NEIGHMASK;
+      const bool wet_j = mask[j] & groupbit;
+      if (wet_i == wet_j) continue;
+      const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
+      const double contact = radius[i] + radius[j];
+      if (dx * dx + dy * dy + dz * dz >= contact * contact) continue;
+      if (!wet_i) ++touching[i];
+      if (!wet_j && j < nlocal) ++touching[j];
+    }
+  }
+  int now = 0;
+  for (int i = 0; i < nlocal; ++i) {
+    if (touching[i] < capture_contacts) continue;
+    mask[i] = (mask[i] & ~release_bits) | groupbit;
+    type[i] = capture_type;
+    // a dry atom's image flags count its trips round the box: give it those of the
+    // agglomerate's side, so the group stays compact in unwrapped coordinates
+    atom->image[i] = wetagg::image_nearest(domain, x[i], centre);
+    ++now;
+  }
+  return now;
 }

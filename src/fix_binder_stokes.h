@@ -25,6 +25,7 @@ class FixBinderStokes : public Fix {
   void init() override;
   void setup(int) override;
   void initial_integrate(int) override;
+  void end_of_step() override;
   void reset_dt() override;
   double compute_scalar() override;
   double compute_vector(int) override;
@@ -39,8 +40,14 @@ class FixBinderStokes : public Fix {
   double rotations;    // integral of omega_z dt / 2 pi
   double omega_z;      // angular velocity of the last step
   double group_mass;
+  int capture_contacts;    // a dry atom touching this many members joins (0: no capture)
+  int capture_type;        // type it is given
+  int release_bits;        // group bits of the other integrators, cleared on capture
+  double captured;         // atoms captured since the fix was defined
+  double centre[3];        // group centre of mass (unwrapped) at the start of the step
 
   double relaxation_time(int i) const;
+  int capture_dry_atoms();
 };
 
 }    // namespace LAMMPS_NS

@@ -12,6 +12,8 @@
 #include "domain.h"
 #include "lmptype.h"
 
+#include <cmath>
+
 namespace wetagg {
 
 // mass of atom i, per atom (atom_style sphere) or per type
@@ -33,6 +35,24 @@ inline void image_velocity_offset(const LAMMPS_NS::Domain *domain, LAMMPS_NS::im
   dv[0] = xbox * r[0] + ybox * r[5] + zbox * r[4];
   dv[1] = ybox * r[1] + zbox * r[3];
   dv[2] = zbox * r[2];
+}
+
+// image flags that put atom position x (in the box) at the periodic image nearest to ref
+// (an unwrapped point) in box coordinates: used when an atom joins a cluster that is
+// tracked in unwrapped coordinates
+inline LAMMPS_NS::imageint image_nearest(const LAMMPS_NS::Domain *domain, const double *x,
+                                         const double *ref)
+{
+  // the displacement ref - x in box vectors (h_inv, Voigt order), rounded per periodic axis
+  const double d[3] = {ref[0] - x[0], ref[1] - x[1], ref[2] - x[2]};
+  const double *hi = domain->h_inv;
+  const double frac[3] = {hi[0] * d[0] + hi[5] * d[1] + hi[4] * d[2], hi[1] * d[1] + hi[3] * d[2],
+                          hi[2] * d[2]};
+  const int periodic[3] = {domain->xperiodic, domain->yperiodic, domain->zperiodic};
+  LAMMPS_NS::imageint n[3];
+  for (int k = 0; k < 3; ++k)
+    n[k] = static_cast<LAMMPS_NS::imageint>((periodic[k] ? std::lround(frac[k]) : 0) + IMGMAX);
+  return (n[2] << IMG2BITS) | (n[1] << IMGBITS) | n[0];
 }
 
 }    // namespace wetagg

@@ -243,7 +243,10 @@ c.check(abs(E3 - 1.0) < 0.05 and rot3 < 0.0 and off < 1e-6,
 # boundary between two ranks, are moved apart by the fraction of their overlap each step;
 # unequal masses, centre of mass kept (the pair style acts in the setup of a run too, so
 # thermo's step 0 already shows one separation)
-pair_deck = f"""{PREAMBLE}
+def few_disks(ntypes, atoms):
+    """A 2D box 24 x 24 with a few unit disks, given as (type, x, y); IDs in that order."""
+    made = "\n".join(f"create_atoms {t} single {x} {y} 0 units box" for t, x, y in atoms)
+    return f"""{PREAMBLE}
 units lj
 dimension 2
 atom_style sphere
@@ -251,11 +254,13 @@ boundary p p p
 comm_modify vel yes
 atom_modify map array
 region box block -12 12 -12 12 -0.5 0.5 units box
-create_box 1 box
-create_atoms 1 single -0.45 0.3 0 units box
-create_atoms 1 single 0.45 0.3 0 units box
+create_box {ntypes} box
+{made}
 set group all diameter 1.0
-set atom 1 mass 1.0
+"""
+
+
+pair_deck = few_disks(1, [(1, -0.45, 0.3), (1, 0.45, 0.3)]) + """set atom 1 mass 1.0
 set atom 2 mass 3.0
 pair_style hard/overlap separate 0.5
 pair_coeff * * 0.0
@@ -278,6 +283,60 @@ for np_ in (1, 2):
             f"separate 0.5 on {np_} rank(s): overlaps {gaps[0]:.6f} {gaps[1]:.6f} {gaps[2]:.6f} "
             f"(from 0.1: expected 0.05, 0.025, 0.0125), centre of mass moved {max(abs(x - xcs[0]) for x in xcs):.1e}")
 
+# capture: a dry disk that overlaps two binder disks joins the agglomerate (type 2, the
+# binder's group, out of the dry integrator's group, image flags of the agglomerate's side),
+# one that overlaps a single binder disk does not; total momentum is kept. Astride the
+# boundary between two ranks; a second run would fail if the dry integrator still held it.
+CAPTURE_STYLES = """pair_style hard/overlap
+pair_coeff * * 0.0
+neighbor 0.3 bin
+fix drag wet binder/stokes tau 0.02 capture 2 2
+fix move dry nve
+fix 2d all enforce2d
+"""
+capture_deck = few_disks(2, [(2, -0.45, 0.0), (2, 0.45, 0.0), (2, 3.9, 0.0), (1, 0.0, 0.8), (1, 3.0, 0.0)]) + """set group all mass 1.0
+set atom 4 image 3 -2 0
+set atom 4 vx 0.2 vy -0.1
+set atom 5 vx 0.1
+group wet type 2
+group dry type 1
+""" + CAPTURE_STYLES + """compute p all reduce sum vx vy
+variable nwet equal count(wet)
+variable ndry equal count(dry)
+compute shape wet agglomerate d0 1.0
+timestep 0.01
+thermo_style custom step c_p[1] c_p[2] v_nwet v_ndry f_drag[5] c_shape[1]
+thermo_modify format float %22.15e norm no
+thermo 1
+run 3
+run 2
+write_restart cap.restart
+"""
+for np_ in (1, 2):
+    out, wcap = run_ok(capture_deck, nprocs=np_)
+    rows = thermo(out)
+    end = rows[-1]
+    drift = max(abs(r[k] - rows[0][k]) for r in rows for k in ("c_p[1]", "c_p[2]"))
+    c.check(end["v_nwet"] == 4 and end["v_ndry"] == 1 and end["f_drag[5]"] == 1 and drift < 1e-14
+            and abs(end["c_shape[1]"] - 5.35) < 0.01,
+            f"capture 2 on {np_} rank(s): binder group {end['v_nwet']:.0f} (from 3), dry {end['v_ndry']:.0f} "
+            f"(from 2), captured {end['f_drag[5]']:.0f}; major axis {end['c_shape[1]']:.4f} in unwrapped "
+            f"coordinates (5.35 if the captured disk, image flags 3 -2 before, joined on the cluster's "
+            f"side); momentum drift {drift:.1e}")
+# restart keeps the captured disk's type and group and the fix's count
+reread = PREAMBLE + """
+read_restart cap.restart
+comm_modify vel yes
+""" + CAPTURE_STYLES + """group t2 type 2
+variable nwet equal count(wet)
+variable nt2 equal count(t2)
+thermo_style custom step f_drag[5] v_nwet v_nt2
+run 1
+"""
+r = thermo(run_ok(reread, workdir=wcap)[0])[-1]
+c.check(r["f_drag[5]"] == 1 and r["v_nwet"] == 4 and r["v_nt2"] == 4,
+        f"capture after restart: count {r['f_drag[5]']:.0f}, binder group {r['v_nwet']:.0f}, type 2 {r['v_nt2']:.0f}")
+
 base = cluster_deck(dim=2, run="run 10")
 FIX, GROUP, RUN = "binder/stokes tau 0.02", "fix drag all binder/stokes", "run 10"
 # (what, text replaced in the base deck, replacement, part of the expected message)
@@ -294,8 +353,16 @@ BAD_INPUT = [
     ("recenter without Lees-Edwards box", RUN, "fix c all recenter/shear\n" + RUN, "needs a Lees-Edwards box"),
     ("recenter with arguments", RUN, "fix c all recenter/shear 1\n" + RUN, "takes no arguments"),
     ("compute agglomerate bad d0", RUN, "compute s all agglomerate d0 -1\n" + RUN, "d0 -1 must be positive"),
+    ("capture with no contacts", FIX, FIX + " capture 0 1", "capture contacts 0 must be at least 1"),
+    ("capture to a missing type", FIX, FIX + " capture 2 3", "capture type 3 is not an atom type (1-1)"),
+    ("capture without a type", FIX, FIX + " capture 2", "'capture' needs two values"),
+    ("capture with a non-integer type", FIX, FIX + " capture 2 x", "Expected integer"),
 ]
 for what, old, new, needle in BAD_INPUT:
     assert old in base, old
     expect_error(c, what, base.replace(old, new), needle)
+no_pair = base.replace("pair_coeff * * 1.0", "pair_style zero 1.0\npair_coeff * *").replace(
+    "compute coll all pair hard/overlap", "variable none equal 0").replace("c_coll[1]", "v_none").replace(
+    FIX, FIX + " capture 2 1")
+expect_error(c, "capture without hard/overlap", no_pair, "capture needs pair_style hard/overlap")
 c.finish()
