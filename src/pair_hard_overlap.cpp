@@ -36,7 +36,8 @@ enum { NCOLL = 0, NFRESH, OVERLAP_SUM, NSWEEPS, NUNCONVERGED, NEXTRA };
 
 PairHardOverlap::PairHardOverlap(LAMMPS *lmp) :
     Pair(lmp), restitution(nullptr), drag_groupbits(0), rule(RULE_CONTACT), max_sweeps(100), tolerance(1e-6), comm_mode(COMM_COUNTS),
-    sweeps_done(0), unconverged_steps(0), cascades(0), activation(1e-9), separation(0.0)
+    sweeps_done(0), unconverged_steps(0), cascades(0), activation(1e-9), separation(0.0),
+    whole_network(true)
 {
   comm_forward = 3;
   single_enable = 0;
@@ -76,10 +77,11 @@ void PairHardOverlap::settings(int narg, char **arg)
   int iarg = 0;
   while (iarg < narg) {
     const bool known = strcmp(arg[iarg], "sweeps") == 0 || strcmp(arg[iarg], "rule") == 0 ||
-        strcmp(arg[iarg], "tolerance") == 0 || strcmp(arg[iarg], "separate") == 0;
+        strcmp(arg[iarg], "tolerance") == 0 || strcmp(arg[iarg], "separate") == 0 ||
+        strcmp(arg[iarg], "network") == 0;
     if (!known)
       error->all(FLERR, "Unknown pair style hard/overlap keyword '{}' (expected rule, sweeps, "
-                 "tolerance or separate)", arg[iarg]);
+                 "tolerance, separate or network)", arg[iarg]);
     if (iarg + 2 > narg)
       error->all(FLERR, "Pair style hard/overlap keyword '{}' needs a value", arg[iarg]);
     if (strcmp(arg[iarg], "sweeps") == 0) {
@@ -102,6 +104,14 @@ void PairHardOverlap::settings(int narg, char **arg)
       separation = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
       if (!(separation >= 0.0 && separation <= 1.0))
         error->all(FLERR, "Pair style hard/overlap separate {} must lie in [0,1]", arg[iarg + 1]);
+    } else if (strcmp(arg[iarg], "network") == 0) {
+      if (strcmp(arg[iarg + 1], "whole") == 0)
+        whole_network = true;
+      else if (strcmp(arg[iarg + 1], "layers") == 0)
+        whole_network = false;
+      else
+        error->all(FLERR, "Pair style hard/overlap network '{}' is not 'whole' or 'layers'",
+                   arg[iarg + 1]);
     }
     iarg += 2;
   }
@@ -269,8 +279,10 @@ void PairHardOverlap::compute(int eflag, int vflag)
         added = solver.add(i, j, timing.normal, c.contact, timing.since, c.dv, rmass[i], rmass[j], e);
       } else {
         const double n[3] = {c.delta[0] / r, c.delta[1] / r, c.delta[2] / r};
-        added = solver.add(i, j, n, r, 0.0, c.dv, rmass[i], rmass[j], e);
-        if (!added) solver.add_candidate(i, j, n, r, rmass[i], rmass[j], e);
+        const bool network = whole_network && e == 0.0 && (drag_groupbits & atom->mask[i]) &&
+            (drag_groupbits & atom->mask[j]);
+        added = solver.add(i, j, n, r, 0.0, c.dv, rmass[i], rmass[j], e, network);
+        if (!added) solver.add_candidate(i, j, n, r, rmass[i], rmass[j], e, network);
       }
       if (!added) continue;
       // a pair with a ghost is seen on two ranks (or from both periodic images): each
@@ -296,7 +308,13 @@ void PairHardOverlap::compute(int eflag, int vflag)
     if (sweeps_done >= max_sweeps || fastest <= 0.0) break;
     comm_mode = COMM_INCREMENTS;
     wetagg::compat::forward_comm(comm, this);
-    const int added_local = solver.activate(v, dv.data(), MAX(activation, tolerance) * fastest);
+    const double threshold = MAX(activation, tolerance) * fastest;
+    int pushed = 0;
+    if (whole_network) {
+      const int pushed_local = solver.network_pushed(v, dv.data(), threshold) ? 1 : 0;
+      MPI_Allreduce(&pushed_local, &pushed, 1, MPI_INT, MPI_MAX, world);
+    }
+    const int added_local = solver.activate(v, dv.data(), threshold, pushed != 0);
     int added = 0;
     MPI_Allreduce(&added_local, &added, 1, MPI_INT, MPI_SUM, world);
     if (!added) break;

@@ -53,6 +53,7 @@ class PairHardOverlap : public Pair {
   bigint cascades;                  // rounds of collisions caused by other collisions
   double activation;                // pushed-into-approach threshold, times the fastest approach
   double separation;                // fraction of binder-held overlaps removed per step (0: off)
+  bool whole_network;               // e = 0 binder pairs answer a push as one network
   wetagg::ContactSolver solver;
   std::vector<double> dv;           // velocity increments in a step, 3 per owned+ghost atom
   std::vector<double> dvy;          // increments of the extrapolated impulses (solver)

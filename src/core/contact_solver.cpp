@@ -6,7 +6,7 @@
 namespace wetagg {
 
 bool ContactSolver::add(int i, int j, const double *n, double arm, double since,
-                        const double *v_rel, double mi, double mj, double e)
+                        const double *v_rel, double mi, double mj, double e, bool network)
 {
   Contact c;
   c.i = i;
@@ -20,6 +20,7 @@ bool ContactSolver::add(int i, int j, const double *n, double arm, double since,
   c.target = -e * c.g0;
   c.e = e;
   c.later = false;
+  c.network = network;
   c.weight = 1.0;
   c.impulse = 0.0;
   contacts_.push_back(c);
@@ -27,7 +28,7 @@ bool ContactSolver::add(int i, int j, const double *n, double arm, double since,
 }
 
 void ContactSolver::add_candidate(int i, int j, const double *n, double arm, double mi, double mj,
-                                  double e)
+                                  double e, bool network)
 {
   Contact c;
   c.i = i;
@@ -39,13 +40,26 @@ void ContactSolver::add_candidate(int i, int j, const double *n, double arm, dou
   c.target = 0.0;
   c.e = e;
   c.later = false;
+  c.network = network;
   c.weight = 1.0;
   c.impulse = 0.0;
   c.g0 = 0.0;
   candidates_.push_back(c);
 }
 
-int ContactSolver::activate(const double *const *v, const double *dv, double threshold)
+bool ContactSolver::network_pushed(const double *const *v, const double *dv, double threshold) const
+{
+  for (std::size_t k = 0; k < contacts_.size(); ++k) {
+    const Contact &c = contacts_[k];
+    if (c.network && !c.later && normal_velocity(c, v, dv) < -threshold) return true;
+  }
+  for (const Contact &c : candidates_)
+    if (c.network && normal_velocity(c, v, dv) < -threshold) return true;
+  return false;
+}
+
+int ContactSolver::activate(const double *const *v, const double *dv, double threshold,
+                            bool whole_network)
 {
   const std::size_t solved = contacts_.size();
   auto collide_again = [&](Contact c, double g) {
@@ -54,21 +68,25 @@ int ContactSolver::activate(const double *const *v, const double *dv, double thr
     c.impulse = 0.0;
     c.since = 0.0;
     c.weight = 1.0;
+    c.later = false;
     contacts_.push_back(c);
+  };
+  // a network pair joins the new phase with its whole network, or with the others pushed
+  auto joins = [&](const Contact &c, double g) {
+    return whole_network && c.network ? true : g < -threshold;
   };
   for (std::size_t k = 0; k < solved; ++k) {
     if (contacts_[k].later) continue;    // only the newest entry of a pair speaks for it
     const double g = normal_velocity(contacts_[k], v, dv);
-    if (g < -threshold) {
+    if (joins(contacts_[k], g)) {
       contacts_[k].later = true;
       collide_again(contacts_[k], g);
-      contacts_.back().later = false;
     }
   }
   std::size_t keep = 0;
   for (std::size_t q = 0; q < candidates_.size(); ++q) {
     const double g = normal_velocity(candidates_[q], v, dv);
-    if (g < -threshold)
+    if (joins(candidates_[q], g))
       collide_again(candidates_[q], g);
     else
       candidates_[keep++] = candidates_[q];

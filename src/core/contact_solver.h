@@ -41,14 +41,16 @@ struct Contact {
   double g0;          // normal relative velocity before the collisions (< 0)
   double e;           // restitution of the pair
   bool later;         // the pair collided again in a later phase (a newer entry follows)
+  bool network;       // an e = 0 pair of binder-held particles (see activate())
 };
 
 class ContactSolver {
  public:
   // Adds pair (i, j) if it approaches along the unit normal n (from j to i); returns
-  // whether it was added. v_rel = v_i - v_j; arm and since as in Contact.
+  // whether it was added. v_rel = v_i - v_j; arm and since as in Contact; network as in
+  // Contact (e must then be 0).
   bool add(int i, int j, const double *n, double arm, double since, const double *v_rel, double mi,
-           double mj, double e);
+           double mj, double e, bool network = false);
   void clear()
   {
     contacts_.clear();
@@ -59,15 +61,25 @@ class ContactSolver {
   // An overlapping pair that does not approach now but may be pushed into approach by
   // the other collisions of the step (a persistent contact in an agglomerate, a pair just
   // bounced apart); 'e' is the restitution to use if that happens.
-  void add_candidate(int i, int j, const double *n, double arm, double mi, double mj, double e);
+  void add_candidate(int i, int j, const double *n, double arm, double mi, double mj, double e,
+                     bool network = false);
 
   // After the contacts are solved: every overlapping pair (candidate, or contact solved
   // before) whose normal relative velocity is now below -threshold collides again, later
   // in the same step: it starts a new phase with target -e g at that moment. Only the new
   // phase's pairs are solved next (the earlier impulses stay), so every phase is a
   // simultaneous problem from its own starting velocities: dissipative, exact at e = 1.
+  //
+  // Network pairs (e = 0 between binder-held particles) are the exception when
+  // whole_network is set: one pushed into approach brings every network pair into the new
+  // phase, approaching or not, with target 0 (they end at rest relative to each other or
+  // separating, P >= 0, P g = 0). The network then answers a push in one phase rather than
+  // one particle layer per phase; that is the limit the layer-by-layer cascade of e = 0
+  // collisions converges to, in a handful of phases instead of about a hundred. Call
+  // network_pushed() first and pass its result, or'ed over all ranks, as whole_network.
   // Returns how many were added; the caller then solves again.
-  int activate(const double *const *v, const double *dv, double threshold);
+  bool network_pushed(const double *const *v, const double *dv, double threshold) const;
+  int activate(const double *const *v, const double *dv, double threshold, bool whole_network = false);
   // Starts the phase prepared by activate(). On several ranks, call it on every rank as
   // soon as any rank added a pair, so all ranks freeze the same earlier impulses.
   void begin_phase() { phase_start_ = next_phase_; }

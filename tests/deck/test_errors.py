@@ -38,6 +38,8 @@ expect_error(c, "pair_style separate out of range", with_pair("pair_style hard/o
              "separate 1.5 must lie in [0,1]")
 expect_error(c, "pair_style separate without a binder", with_pair("pair_style hard/overlap separate 0.5\npair_coeff * * 0.5"),
              "acts on particles held by a fix binder/stokes, but there is none")
+expect_error(c, "pair_style unknown network", with_pair("pair_style hard/overlap network all\npair_coeff * * 0.5"),
+             "network 'all' is not 'whole' or 'layers'")
 expect_error(c, "pair_style non-numeric sweeps", with_pair("pair_style hard/overlap sweeps many\npair_coeff * * 0.5"),
              "many")
 expect_error(c, "pair_coeff with too few arguments", with_pair("pair_style hard/overlap\npair_coeff 1 1"),
