@@ -45,6 +45,17 @@ def run(args, cwd):
     return wall, proc.stdout
 
 
+def write_between(path, name, report):
+    """Replaces the text between <!-- NAME:begin --> and <!-- NAME:end --> in path."""
+    with open(path) as fh:
+        doc = fh.read()
+    begin, end = f"<!-- {name}:begin -->", f"<!-- {name}:end -->"
+    head, rest = doc.split(begin)
+    _, tail_doc = rest.split(end)
+    with open(path, "w") as fh:
+        fh.write(head + begin + "\n" + report + end + tail_doc)
+
+
 def loop_steps(out):
     return sum(int(m.group(1)) for m in re.finditer(r"^Loop time of \S+ on \d+ procs for (\d+) steps", out, re.M))
 
@@ -140,13 +151,7 @@ def main():
                                "Targets:", *targets, ""])
     print(report)
     if a.write_doc:
-        with open(a.write_doc) as fh:
-            doc = fh.read()
-        begin, end = "<!-- bench:begin -->", "<!-- bench:end -->"
-        head, rest = doc.split(begin)
-        _, tail_doc = rest.split(end)
-        with open(a.write_doc, "w") as fh:
-            fh.write(head + begin + "\n" + report + end + tail_doc)
+        write_between(a.write_doc, "bench", report)
 
 
 if __name__ == "__main__":
