@@ -56,6 +56,20 @@ def write_between(path, name, report):
         fh.write(head + begin + "\n" + report + end + tail_doc)
 
 
+def median_and_all(walls):
+    """'median (each, each, ...)' of wall times, and the median."""
+    med = statistics.median(walls)
+    return f"{med:.2f} ({', '.join(f'{w:.2f}' for w in walls)})", med
+
+
+def report_table(lines, write_doc, name):
+    """Prints the table and, if asked, writes it into the doc between NAME markers."""
+    report = "\n".join(lines) + "\n"
+    print(report)
+    if write_doc:
+        write_between(write_doc, name, report)
+
+
 def loop_steps(out):
     return sum(int(m.group(1)) for m in re.finditer(r"^Loop time of \S+ on \d+ procs for (\d+) steps", out, re.M))
 

@@ -20,7 +20,7 @@ import tempfile
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
-from bench import LMP, PLUGIN, SOURCE, loop_steps, run, write_between  # noqa: E402
+from bench import LMP, PLUGIN, SOURCE, loop_steps, median_and_all, report_table, run  # noqa: E402
 
 CASES = [("layers, 1,000 (old default)", "layers", 1000), ("layers, 10,000", "layers", 10000),
          ("whole, 1,000", "whole", 1000), ("whole, 10,000 (default)", "whole", 10000)]
@@ -53,15 +53,11 @@ def main():
              "ms per step | steps out of budget | E at the end | time vs old default |", "|---|---|---|---|---|---|---|"]
     for label, _, _ in CASES:
         rs = results[label]
-        med = statistics.median(r[0] for r in rs)
-        walls = ", ".join(f"{r[0]:.2f}" for r in rs)
+        text, med = median_and_all([r[0] for r in rs])
         steps, unconv, e = rs[0][1], rs[0][2], rs[0][3]
-        lines.append(f"| {label} | {med:.2f} ({walls}) | {steps} | {1000 * med / steps:.2f} | {unconv} | "
+        lines.append(f"| {label} | {text} | {steps} | {1000 * med / steps:.2f} | {unconv} | "
                      f"{e:.4f} | {med / base:.2f} |")
-    report = "\n".join(lines) + "\n"
-    print(report)
-    if a.write_doc:
-        write_between(a.write_doc, "bench-network", report)
+    report_table(lines, a.write_doc, "bench-network")
 
 
 if __name__ == "__main__":
