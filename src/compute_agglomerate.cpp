@@ -48,6 +48,13 @@ void ComputeAgglomerate::init()
     error->all(FLERR, "Compute {} needs per-atom diameters (atom_style sphere)", style);
 }
 
+// Without d0 the first run's setup measures it, so the message that reports it is logged
+// before the thermo table starts rather than inside it
+void ComputeAgglomerate::setup()
+{
+  if (d0 <= 0.0) compute_vector();
+}
+
 void ComputeAgglomerate::compute_vector()
 {
   invoked_vector = update->ntimestep;

@@ -23,6 +23,7 @@ class ComputeAgglomerate : public Compute {
   ComputeAgglomerate(class LAMMPS *, int, char **);
   ~ComputeAgglomerate() override;
   void init() override;
+  void setup() override;
   void compute_vector() override;
 
  protected:
