@@ -139,6 +139,21 @@ for np_, shift in ((1, 0), (2, 0), (2, 12)):
             f"compute agglomerate, {np_} ranks, shift {shift}: {n} disks, major axis {got['c_shape[1]']:.6f} "
             f"(direct {far:.6f}), gyration {g1:.6f} {g2:.6f}; largest deviation {dev:.1e}")
 
+# without d0 the compute measures it at the first run's setup: the message comes before the
+# thermo table (log parsers read the table unbroken) and E starts at exactly 1
+d0_run = """compute shape all agglomerate
+thermo_style custom step c_shape[1] c_shape[2]
+thermo_modify format float %22.15e
+run 3"""
+out, _ = run_ok(cluster_deck(dim=2, e="0.0", run=d0_run))
+lines = out.splitlines()
+said = next(i for i, l in enumerate(lines) if "initial major axis d0 =" in l)
+header = next(i for i, l in enumerate(lines) if l.split()[:2] == ["Step", "c_shape[1]"])
+first = thermo(out)[0]
+c.check(said < header and first["c_shape[2]"] == 1.0 and len(thermo(out)) == 4,
+        f"compute agglomerate without d0: logged on line {said}, before the thermo header (line {header}); "
+        f"E at step 0 = {first['c_shape[2]']:.15g}")
+
 # group membership changing between runs: the binder first holds the disks within 3.5 of
 # the centre (the others fly free and collide elastically), then also those within 4.6;
 # the fix picks up the new group and its mass, the drag goes on dissipating, and the total
