@@ -18,7 +18,7 @@
 
 using namespace LAMMPS_NS;
 
-enum { MAJOR = 0, ELONGATION, ORIENTATION, XCM, YCM, ZCM, COUNT, G1, G2, G3, ASPECT, NVEC };
+enum { MAJOR = 0, ELONGATION, ORIENTATION, XCM, YCM, ZCM, COUNT, G1, G2, G3, ASPECT, GORIENT, NVEC };
 
 ComputeAgglomerate::ComputeAgglomerate(LAMMPS *lmp, int narg, char **arg) :
     Compute(lmp, narg, arg), d0(0.0)
@@ -114,4 +114,6 @@ void ComputeAgglomerate::compute_vector()
   vector[COUNT] = n;
   for (int k = 0; k < 3; ++k) vector[G1 + k] = g.lengths[k];
   vector[ASPECT] = g.aspect;
+  const double origin[3] = {0.0, 0.0, 0.0};
+  vector[GORIENT] = wetagg::orientation_degrees(origin, g.axis);
 }

@@ -20,10 +20,14 @@ import numpy as np  # noqa: E402
 
 
 def read_shape(path):
-    """Columns: step t E orientation rotations(ccw) major aspect xcm ycm dissipated"""
+    """Columns: step t E orientation rotations(ccw) major aspect xcm ycm dissipated
+    [gyration-axis orientation]"""
     data = np.loadtxt(path, comments="#")
-    return {"t": data[:, 1], "E": data[:, 2], "orientation": data[:, 3], "rotations": -data[:, 4],
-            "major": data[:, 5], "aspect": data[:, 6]}
+    shape = {"t": data[:, 1], "E": data[:, 2], "orientation": data[:, 3], "rotations": -data[:, 4],
+             "major": data[:, 5], "aspect": data[:, 6]}
+    if data.shape[1] > 10:
+        shape["gyration_orientation"] = data[:, 10]
+    return shape
 
 
 def read_snapshot(path):
@@ -45,7 +49,10 @@ def main():
     fig, ax = plt.subplots(3, 1, figsize=(6, 8), sharex=True)
     ax[0].plot(s["t"], s["rotations"], "k-")
     ax[0].set_ylabel("rotations")
-    ax[1].plot(s["t"], s["orientation"], "k.", ms=2)
+    if "gyration_orientation" in s:
+        ax[1].plot(s["t"], s["gyration_orientation"], ".", color="0.7", ms=2, label="gyration axis")
+    ax[1].plot(s["t"], s["orientation"], "k.", ms=2, label="farthest pair")
+    ax[1].legend(loc="upper right", fontsize=8, frameon=False, markerscale=3)
     ax[1].set_ylabel("orientation (deg)")
     ax[1].set_ylim(0, 180)
     ax[2].plot(s["t"], s["E"], "k-", label="E (farthest pair)")

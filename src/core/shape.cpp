@@ -146,7 +146,7 @@ double orientation_degrees(const double *a, const double *b)
 
 Gyration gyration(const std::vector<double> &points, int dimension)
 {
-  Gyration g{{0, 0, 0}, 1.0};
+  Gyration g{{0, 0, 0}, 1.0, {1, 0, 0}};
   const int n = static_cast<int>(points.size() / 3);
   if (n == 0) return g;
   Eigen::Vector3d c = Eigen::Vector3d::Zero();
@@ -160,6 +160,8 @@ Gyration gyration(const std::vector<double> &points, int dimension)
     s += r * r.transpose() / n;
   }
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(s);
+  // eigenvalues come in ascending order: the last column is the largest length's axis
+  for (int k = 0; k < 3; ++k) g.axis[k] = eig.eigenvectors()(k, 2);
   std::vector<double> l = {eig.eigenvalues()[0], eig.eigenvalues()[1], eig.eigenvalues()[2]};
   std::sort(l.begin(), l.end(), std::greater<double>());
   for (int k = 0; k < 3; ++k) g.lengths[k] = std::sqrt(std::max(0.0, l[k]));

@@ -28,6 +28,7 @@ double orientation_degrees(const double *a, const double *b);
 struct Gyration {
   double lengths[3];    // square roots of the gyration tensor's eigenvalues, descending
   double aspect;        // largest / smallest (of the 'dimension' lengths)
+  double axis[3];       // unit principal axis of the largest length (sign arbitrary)
 };
 
 Gyration gyration(const std::vector<double> &points, int dimension);

@@ -1,5 +1,6 @@
 """fix binder/stokes and fix recenter/shear: conservation, exact relaxation, recentring,
 MPI independence, bad input. A cluster of disks (2D) or spheres (3D) held by a binder."""
+import math
 import os
 import re
 import sys
@@ -297,6 +298,29 @@ for np_ in (1, 2):
             and max(abs(x - xcs[0]) for x in xcs) < 1e-14,
             f"separate 0.5 on {np_} rank(s): overlaps {gaps[0]:.6f} {gaps[1]:.6f} {gaps[2]:.6f} "
             f"(from 0.1: expected 0.05, 0.025, 0.0125), centre of mass moved {max(abs(x - xcs[0]) for x in xcs):.1e}")
+
+# gyration orientation (c_shape[12]): a 9 x 3 block of disks turned by 30 degrees about a
+# point off the origin, on 1 and 2 ranks, against the exact 30 and the direct computation
+turn = math.radians(30.0)
+block = [(1, round(2.0 + math.cos(turn) * a - math.sin(turn) * b, 12), round(-1.0 + math.sin(turn) * a + math.cos(turn) * b, 12))
+         for a in range(-4, 5) for b in range(-1, 2)]
+tilted = few_disks(1, block) + """set group all mass 1.0
+compute shape all agglomerate d0 1.0
+thermo_style custom step c_shape[3] c_shape[11] c_shape[12]
+thermo_modify format float %22.15e
+run 0
+"""
+for np_ in (1, 2):
+    # a static measurement: no pair style is needed to run 0 steps
+    got = thermo(run_ok(tilted.replace("compute shape", "pair_style zero 2.0\npair_coeff * *\ncompute shape"), nprocs=np_)[0])[0]
+    cx, cy = sum(p[1] for p in block) / len(block), sum(p[2] for p in block) / len(block)
+    sxx = sum((p[1] - cx) ** 2 for p in block)
+    syy = sum((p[2] - cy) ** 2 for p in block)
+    sxy = sum((p[1] - cx) * (p[2] - cy) for p in block)
+    direct = math.degrees(0.5 * math.atan2(2 * sxy, sxx - syy)) % 180.0
+    c.check(abs(got["c_shape[12]"] - 30.0) < 1e-9 and abs(got["c_shape[12]"] - direct) < 1e-9,
+            f"gyration orientation of a 9 x 3 block turned by 30 deg, {np_} rank(s): {got['c_shape[12]']:.12f} "
+            f"(direct {direct:.12f}); aspect ratio {got['c_shape[11]']:.6f}")
 
 # capture: a dry disk that overlaps two binder disks joins the agglomerate (type 2, the
 # binder's group, out of the dry integrator's group, image flags of the agglomerate's side),

@@ -22,6 +22,7 @@ Runs examples/agglomerate (one seed) at St_def = 0.018 for 150 strain units, at 
 """
 import argparse
 import concurrent.futures as cf
+import math
 import os
 import sys
 
@@ -29,7 +30,7 @@ sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 from wetagg_testlib import SOURCE, Checks, run_lmp  # noqa: E402
 
 # columns of in.agglomerate's shape file
-T, E, ORIENT, ROT_CCW, ASPECT = 1, 2, 3, 4, 6
+T, E, ORIENT, ROT_CCW, ASPECT, GYR_ORIENT = 1, 2, 3, 4, 6, 10
 
 
 def run_case(st, strain, f, seed):
@@ -45,6 +46,14 @@ def run_case(st, strain, f, seed):
         raise RuntimeError(f"{tag} failed with exit code {rc}")
     with open(os.path.join(wd, tag + ".shape.dat")) as fh:
         return [list(map(float, l.split())) for l in fh if l.strip() and not l.startswith("#")]
+
+
+def axial_mean(degrees):
+    """Mean direction of axes (angles modulo 180) from the doubled angles, and the length
+    of the mean resultant: 1 if all are the same, near 0 if they spread evenly."""
+    c = sum(math.cos(math.radians(2 * a)) for a in degrees) / len(degrees)
+    s = sum(math.sin(math.radians(2 * a)) for a in degrees) / len(degrees)
+    return (math.degrees(math.atan2(s, c)) / 2) % 180.0, math.hypot(c, s)
 
 
 def at(rows, t):
@@ -81,6 +90,12 @@ def main():
           f"{sum(orient) / len(orient):.1f} deg (paper: about 45, issue: 30-60)")
     print(f"REPORT (missed, not asserted): E(100) = {e100_hi:.3f} at St 0.18 vs {e100_lo:.3f} at St 0.018 "
           f"(paper: clearly larger at 0.18)")
+    for name, rows in (("0.018", lo), ("0.18", hi)):
+        for what, col in (("farthest pair", ORIENT), ("gyration tensor's long axis", GYR_ORIENT)):
+            angles = [r[col] for r in rows if r[T] >= 10]
+            mean, strength = axial_mean(angles)
+            print(f"REPORT: St {name} orientation of the {what} (strain 10 on): mean {sum(angles) / len(angles):.1f} "
+                  f"deg, as an axis {mean:.1f} deg (alignment {strength:.2f}, 0 = none, 1 = fixed)")
     print(f"REPORT: rotations in 100 strain units: f = 0.02 {-at(lo, 100)[ROT_CCW]:.2f}, "
           f"f = 0.01 {-at(fine, 100)[ROT_CCW]:.2f}; St 0.18 {-at(hi, 100)[ROT_CCW]:.2f}")
     c.finish()

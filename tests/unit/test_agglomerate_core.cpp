@@ -137,4 +137,22 @@ TEST(Shape, GyrationOfAnEllipseOfPoints)
   EXPECT_NEAR(g.lengths[0], 3.0 / std::sqrt(2.0), 1e-9);
   EXPECT_NEAR(g.lengths[1], 1.0 / std::sqrt(2.0), 1e-9);
   EXPECT_NEAR(g.aspect, 3.0, 1e-9);
+  const double o[3] = {0, 0, 0};
+  EXPECT_NEAR(wetagg::orientation_degrees(o, g.axis), 0.0, 1e-9);
+}
+
+TEST(Shape, GyrationAxisOfATiltedEllipse)
+{
+  // the same ellipse turned by 30 degrees counter-clockwise, and by 150
+  for (double turn : {30.0, 150.0}) {
+    const double c = std::cos(turn * M_PI / 180.0), s = std::sin(turn * M_PI / 180.0);
+    std::vector<double> p;
+    for (int k = 0; k < 360; ++k) {
+      const double t = k * M_PI / 180.0, x = 3.0 * std::cos(t), y = std::sin(t);
+      p.insert(p.end(), {c * x - s * y + 5.0, s * x + c * y - 2.0, 0.0});
+    }
+    const auto g = wetagg::gyration(p, 2);
+    const double o[3] = {0, 0, 0};
+    EXPECT_NEAR(wetagg::orientation_degrees(o, g.axis), turn, 1e-9);
+  }
 }
