@@ -32,7 +32,6 @@
 
 #include <cmath>
 #include <cstring>
-#include <vector>
 
 using namespace LAMMPS_NS;
 using namespace FixConst;
@@ -111,6 +110,8 @@ void FixBinderStokes::init()
     error->all(FLERR, "Fix {} viscosity needs per-atom diameters (atom_style sphere)", style);
   if (group->count(igroup) == 0)
     error->all(FLERR, "Fix {} group {} is empty", style, group->names[igroup]);
+  if (capture_contacts && !force->pair_match("hard/overlap", 1))
+    error->all(FLERR, "Fix {} capture needs pair_style hard/overlap (its contact list)", style);
 
   // the fix moves its atoms itself: no other integrator may move them too
   const int *mask = atom->mask;
@@ -134,8 +135,6 @@ void FixBinderStokes::init()
 
 void FixBinderStokes::setup(int)
 {
-  if (capture_contacts && !force->pair_match("hard/overlap", 1))
-    error->all(FLERR, "Fix {} capture needs pair_style hard/overlap (its contact list)", style);
   group_mass = group->mass(igroup);
 }
 
@@ -289,7 +288,7 @@ int FixBinderStokes::capture_dry_atoms()
   int *mask = atom->mask, *type = atom->type;
   const double *radius = atom->radius;
   const int nlocal = atom->nlocal;
-  std::vector<int> touching(nlocal, 0);
+  touching.assign(nlocal, 0);    // a member: its storage is kept from step to step
   for (int ii = 0; ii < list->inum; ++ii) {
     const int i = list->ilist[ii];
     const bool wet_i = mask[i] & groupbit;

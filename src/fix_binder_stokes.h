@@ -15,6 +15,8 @@ FixStyle(binder/stokes,FixBinderStokes);
 
 #include "fix.h"
 
+#include <vector>
+
 namespace LAMMPS_NS {
 
 class FixBinderStokes : public Fix {
@@ -45,6 +47,7 @@ class FixBinderStokes : public Fix {
   int release_bits;        // group bits of the other integrators, cleared on capture
   double captured;         // atoms captured since the fix was defined
   double centre[3];        // group centre of mass (unwrapped) at the start of the step
+  std::vector<int> touching;    // per owned atom: members it overlaps (capture)
 
   double relaxation_time(int i) const;
   int capture_dry_atoms();

@@ -72,6 +72,17 @@ void PairHardOverlap::allocate()
     }
 }
 
+// A keyword whose value is one of two words: whether it is the first (an error if neither)
+bool PairHardOverlap::first_of(const char *keyword, const char *value, const char *first,
+                               const char *second)
+{
+  if (strcmp(value, first) == 0) return true;
+  if (strcmp(value, second) == 0) return false;
+  error->all(FLERR, "Pair style hard/overlap {} '{}' is not '{}' or '{}'", keyword, value, first,
+             second);
+  return false;
+}
+
 void PairHardOverlap::settings(int narg, char **arg)
 {
   int iarg = 0;
@@ -89,13 +100,7 @@ void PairHardOverlap::settings(int narg, char **arg)
       if (max_sweeps < 1)
         error->all(FLERR, "Pair style hard/overlap sweeps {} must be at least 1", arg[iarg + 1]);
     } else if (strcmp(arg[iarg], "rule") == 0) {
-      if (strcmp(arg[iarg + 1], "contact") == 0)
-        rule = RULE_CONTACT;
-      else if (strcmp(arg[iarg + 1], "overlap") == 0)
-        rule = RULE_OVERLAP;
-      else
-        error->all(FLERR, "Pair style hard/overlap rule '{}' is not 'contact' or 'overlap'",
-                   arg[iarg + 1]);
+      rule = first_of(arg[iarg], arg[iarg + 1], "contact", "overlap") ? RULE_CONTACT : RULE_OVERLAP;
     } else if (strcmp(arg[iarg], "tolerance") == 0) {
       tolerance = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
       if (!(tolerance > 0.0 && tolerance < 1.0))
@@ -105,13 +110,7 @@ void PairHardOverlap::settings(int narg, char **arg)
       if (!(separation >= 0.0 && separation <= 1.0))
         error->all(FLERR, "Pair style hard/overlap separate {} must lie in [0,1]", arg[iarg + 1]);
     } else if (strcmp(arg[iarg], "network") == 0) {
-      if (strcmp(arg[iarg + 1], "whole") == 0)
-        whole_network = true;
-      else if (strcmp(arg[iarg + 1], "layers") == 0)
-        whole_network = false;
-      else
-        error->all(FLERR, "Pair style hard/overlap network '{}' is not 'whole' or 'layers'",
-                   arg[iarg + 1]);
+      whole_network = first_of(arg[iarg], arg[iarg + 1], "whole", "layers");
     }
     iarg += 2;
   }

@@ -64,6 +64,7 @@ class PairHardOverlap : public Pair {
 
   void allocate();
   bool solve_contacts(int nlocal, int nall, double accept);
+  bool first_of(const char *keyword, const char *value, const char *first, const char *second);
   void separate_binder_pairs(int nlocal);
   void set_coeff(int ilo, int ihi, int jlo, int jhi, double e);
   void coeff_from_file(int narg, char **arg);

@@ -72,9 +72,7 @@ int ContactSolver::activate(const double *const *v, const double *dv, double thr
     contacts_.push_back(c);
   };
   // a network pair joins the new phase with its whole network, or with the others pushed
-  auto joins = [&](const Contact &c, double g) {
-    return whole_network && c.network ? true : g < -threshold;
-  };
+  auto joins = [&](const Contact &c, double g) { return (whole_network && c.network) || g < -threshold; };
   for (std::size_t k = 0; k < solved; ++k) {
     if (contacts_[k].later) continue;    // only the newest entry of a pair speaks for it
     const double g = normal_velocity(contacts_[k], v, dv);
