@@ -13,6 +13,7 @@
 #include "group.h"
 #include "update.h"
 #include "utils.h"
+#include "wetagg_output.h"
 
 #include <cstring>
 
@@ -44,6 +45,7 @@ ComputeAgglomerate::~ComputeAgglomerate()
 
 void ComputeAgglomerate::init()
 {
+  wetagg::keep_output_line_buffered(lmp);    // a log opened since the load too
   if (!atom->radius_flag)
     error->all(FLERR, "Compute {} needs per-atom diameters (atom_style sphere)", style);
 }

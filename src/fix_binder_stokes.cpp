@@ -29,6 +29,7 @@
 #include "pair.h"
 #include "update.h"
 #include "utils.h"
+#include "wetagg_output.h"
 
 #include <cmath>
 #include <cstring>
@@ -106,6 +107,7 @@ int FixBinderStokes::setmask()
 
 void FixBinderStokes::init()
 {
+  wetagg::keep_output_line_buffered(lmp);    // a log opened since the load too
   if (viscosity > 0.0 && !atom->radius_flag)
     error->all(FLERR, "Fix {} viscosity needs per-atom diameters (atom_style sphere)", style);
   if (group->count(igroup) == 0)

@@ -15,6 +15,7 @@
 #include "pair_hard_overlap.h"
 #include "update.h"
 #include "utils.h"
+#include "wetagg_output.h"
 
 #include <cstring>
 
@@ -61,6 +62,7 @@ int FixHardOverlapStats::setmask()
 
 void FixHardOverlapStats::init()
 {
+  wetagg::keep_output_line_buffered(lmp);    // a log opened since the load too
   pair = dynamic_cast<PairHardOverlap *>(force->pair_match("hard/overlap", 1, 0));
   if (!pair) error->all(FLERR, "Fix {} requires pair style hard/overlap", style);
 }

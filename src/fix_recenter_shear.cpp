@@ -30,6 +30,7 @@
 #include "group.h"
 #include "lees_edwards.h"
 #include "update.h"
+#include "wetagg_output.h"
 
 #include <cmath>
 
@@ -56,6 +57,7 @@ int FixRecenterShear::setmask()
 
 void FixRecenterShear::init()
 {
+  wetagg::keep_output_line_buffered(lmp);    // a log opened since the load too
   if (!domain->triclinic || !domain->deform_vremap)
     error->all(FLERR, "Fix {} needs a Lees-Edwards box: a triclinic box sheared by fix deform "
                "with 'remap v' (for a box at rest use fix recenter)", style);

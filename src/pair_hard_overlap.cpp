@@ -26,6 +26,7 @@
 #include "update.h"
 #include "utils.h"
 #include "wetagg_compat.h"
+#include "wetagg_output.h"
 
 #include <cstring>
 #include <stdexcept>
@@ -175,9 +176,13 @@ void PairHardOverlap::coeff_from_file(int narg, char **arg)
   if (narg != 3 + ntypes)
     error->all(FLERR, "Pair coeff hard/overlap with file {} needs one material name per atom type "
                "({}), got {}", arg[2], ntypes, narg - 3);
+  // read outside the try: a missing file is an Error::one on rank 0, whose exception
+  // (a std::exception too) must reach main() and abort, not be caught here and turned
+  // into an Error::all that only rank 0 would enter (the others wait in the broadcast)
+  const std::string text = read_potential_text(arg[2]);
   wetagg::RestitutionTable table;
   try {
-    table = wetagg::RestitutionTable::parse(read_potential_text(arg[2]));
+    table = wetagg::RestitutionTable::parse(text);
   } catch (const std::exception &err) {
     error->all(FLERR, "Pair coeff hard/overlap: file {}: {}", arg[2], err.what());
   }
@@ -193,6 +198,7 @@ void PairHardOverlap::coeff_from_file(int narg, char **arg)
 
 void PairHardOverlap::init_style()
 {
+  wetagg::keep_output_line_buffered(lmp);    // a log opened since the load too
   if (!atom->radius_flag || !atom->rmass_flag)
     error->all(FLERR, "Pair style hard/overlap requires per-atom diameter and mass "
                "(atom_style sphere); atom style {} has none", atom->atom_style);

@@ -17,6 +17,7 @@
 #include "fix_recenter_shear.h"
 #include "pair_hard_overlap.h"
 #include "wetagg_info.h"
+#include "wetagg_output.h"
 
 #include <string>
 
@@ -79,6 +80,7 @@ extern "C" void lammpsplugin_init(void *lmpptr, void *handle, void *regfunc)
     lammps_command(lmpptr, "quit 1");
     return;
   }
+  wetagg::keep_output_line_buffered(static_cast<LAMMPS *>(lmpptr));
   auto reg = (lammpsplugin_regfunc) regfunc;
   register_style(reg, handle, lmpptr, "pair", "hard/overlap",
                  "hard-particle overlap collisions (Hopkins & Louge 1990)",
