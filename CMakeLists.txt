@@ -29,7 +29,8 @@ add_library(wetagg_core STATIC
   src/core/contact_solver.cpp
   src/core/rigid_frame.cpp
   src/core/shape.cpp
-  src/core/restitution_table.cpp)
+  src/core/restitution_table.cpp
+  src/core/bridge_network.cpp)
 target_include_directories(wetagg_core PUBLIC ${CMAKE_SOURCE_DIR}/src)
 target_link_libraries(wetagg_core PUBLIC Eigen3::Eigen)
 target_compile_options(wetagg_core PRIVATE -Wall -Wextra)

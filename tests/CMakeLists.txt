@@ -3,7 +3,7 @@ find_package(GTest REQUIRED)
 
 add_executable(test_core unit/test_hard_collision.cpp unit/test_restitution_table.cpp
   unit/test_contact_solver.cpp unit/test_agglomerate_core.cpp unit/test_binder_separation.cpp
-  unit/test_binder_network.cpp)
+  unit/test_binder_network.cpp unit/test_bridge_network.cpp)
 target_link_libraries(test_core PRIVATE wetagg_core GTest::gtest_main)
 target_compile_definitions(test_core PRIVATE WETAGG_POTENTIALS_DIR="${CMAKE_SOURCE_DIR}/potentials")
 gtest_discover_tests(test_core PROPERTIES LABELS unit)

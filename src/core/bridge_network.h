@@ -1,0 +1,162 @@
+/* WETAGG: implicit (backward-Euler) step of a network of viscous liquid bridges, no LAMMPS
+   types.
+
+   Bridge b joins particles i and j (discs moving in the xy plane and spinning about z in
+   2D, spheres in 3D). With r = |x_j - x_i|, n = (x_j - x_i)/r and the lever arms
+   a_i = r R_i/(R_i + R_j), a_j = r R_j/(R_i + R_j), the relative velocity of the bridge's
+   contact point is
+
+       g = v_i - v_j + (a_i w_i + a_j w_j) x n          (w: spin, angular velocity)
+
+   and the bridge exerts F_j = C g = -F_i, C = c_n n n^T + c_t (I - n n^T), acting at the
+   contact point x_i + a_i n = x_j - a_j n: torques a_i n x F_i on i and -a_j n x F_j on j.
+   The arms sum to r, so these torques, together -(a_i + a_j) n x F_j, cancel the forces'
+   orbital moment (x_j - x_i) x F_j exactly: total angular momentum (orbital plus spin) is
+   conserved even when the particles do not touch (a gap) or overlap. A rigid motion
+   (v = V + W x x, w = W) gives g = 0: v_i - v_j = -r W x n, and (a_i + a_j) W x n = r W x n.
+
+   With u = (v, w) per particle, g = B u, the bridges are stiff (dt c/m ~ 40), and the step
+   is backward Euler with the geometry fixed over the step: the impulses lambda (one
+   3-vector per bridge, on j; -lambda on i) solve
+
+       (C^{-1}/dt + B M^{-1} B^T) lambda = B u*,        u = u* - M^{-1} B^T lambda,
+
+   u* the velocities before the solve. This is solved in bridge space rather than for u
+   because the velocities then only ever change by equal and opposite impulses with
+   balanced moments: linear and angular momentum are conserved to round-off for ANY
+   lambda, however loose the tolerance or few the iterations. For an isolated pair,
+   relaxation g -> g/(1 + dt/tau) per step; moving the particles with the end-of-step
+   velocity then gives the exact total displacement g0 tau after a kick, for any dt/tau.
+
+   The operator is symmetric positive definite on the active subspace of each bridge: the
+   normal component always, the tangential ones only where c_t > 0 (in 2D only the
+   in-plane tangent). Impulses are kept in each bridge's own frame (n, t1, t2), n x t1 = t2
+   (in 2D t1 = z x n, t2 = z), so an inactive component is exactly zero rather than a
+   projection's round-off: a bridge with c_t = 0 exerts no torque at all. The solver is
+   preconditioned conjugate gradients, matrix free, with the exact 3x3 diagonal block of
+   the operator per bridge as preconditioner (exact for an isolated bridge: one
+   iteration). Started from lambda = 0, every CG iterate lowers the quadratic
+   1/2 l.A l - l.B u* below 0, which makes the dissipation (below) positive: even a
+   truncated solve never creates energy. A warm start (last step's impulses) usually
+   saves iterations but carries no such guarantee until converged.
+
+   Parallel use: particles 0..nowned-1 are owned here, nowned..nall-1 are copies (ghosts)
+   of particles owned elsewhere or periodic images of owned ones; each bridge is held by
+   exactly one process, and may reference ghosts. One application of the operator
+   scatters B^T lambda onto the particles (width 6 per particle: impulse, angular
+   impulse), lets BridgeExchange::reverse_add add the ghosts' rows into their owners,
+   applies M^{-1} on the owned particles, lets BridgeExchange::forward copy the owners'
+   velocity changes to the ghosts, and gathers B. Every dot product is reduced with
+   BridgeExchange::sum, so all processes take the same decisions. Velocity changes (not
+   velocities) are forwarded, so a ghost's velocity may differ from its owner's by a
+   constant (Lees-Edwards images with remapped velocities) and stays consistent. A bridge
+   may join a particle to a periodic image of itself (j a ghost of i); the solve is then
+   still right, only its preconditioner block is not exact. */
+
+#ifndef WETAGG_CORE_BRIDGE_NETWORK_H
+#define WETAGG_CORE_BRIDGE_NETWORK_H
+
+#include <vector>
+
+namespace wetagg {
+
+// Communication and reduction for the solve. data has width values per particle, nall
+// particles.
+class BridgeExchange {
+ public:
+  virtual ~BridgeExchange() = default;
+  // adds each ghost's row into its owner's row (ghost rows may be left as they are)
+  virtual void reverse_add(std::vector<double> &data, int width) = 0;
+  // copies each owner's row onto its ghosts
+  virtual void forward(std::vector<double> &data, int width) = 0;
+  // global sum over all processes (the same value on every process)
+  virtual double sum(double local) = 0;
+};
+
+// One process without ghosts: nothing to communicate. Only for nall == nowned (a ghost row
+// would keep its raw impulse where forward() should have put its owner's velocity change).
+class SerialExchange : public BridgeExchange {
+ public:
+  void reverse_add(std::vector<double> &, int) override {}
+  void forward(std::vector<double> &, int) override {}
+  double sum(double local) override { return local; }
+};
+
+struct Bridge {
+  int i, j;                   // particle indices (< nall), i != j
+  double cn, ct;              // coefficients: cn > 0, ct >= 0 (0: no tangential part)
+  double n[3], t1[3], t2[3];  // frame: n from i to j, n x t1 = t2 (n_z = 0: t1 = z x n, t2 = z)
+  double ai, aj;              // lever arms, ai + aj = r
+  double r;                   // centre distance
+  bool active[3];             // components of the impulse that are solved for
+  double local[3];            // impulse on j in the frame (n, t1, t2); exactly 0 if inactive
+  double lambda[3];           // the same in xyz: pass it back to add() as the next warm start
+};
+
+class BridgeNetwork {
+ public:
+  // dimension 2: positions and motion in the xy plane, spin about z only (z components of
+  // positions are ignored; v_z, w_x and w_y are left untouched).
+  explicit BridgeNetwork(int dimension = 3);
+  int dimension() const { return dim_; }
+
+  void clear()
+  {
+    bridges_.clear();
+    solved_ = false;
+  }
+  // Adds a bridge between particles i and j at positions xi and xj (unwrapped or imaged
+  // so that xj - xi is the true separation) with radii ri and rj; lambda0: warm start, an
+  // impulse in xyz (last step's Bridge::lambda), projected onto the bridge's active
+  // components, or nullptr for zero. Throws std::invalid_argument if i == j, r == 0,
+  // cn <= 0 or ct < 0.
+  void add(int i, int j, const double *xi, const double *xj, double ri, double rj, double cn, double ct,
+           const double *lambda0 = nullptr);
+
+  struct Result {
+    int iterations = 0;     // CG iterations (one operator application each)
+    double residual = 0.0;  // final ||B u - C^{-1} lambda/dt|| / ||B u*|| (true, not recursive)
+    bool converged = true;  // residual <= tol
+  };
+
+  // One backward-Euler step of all bridges. inv_mass, inv_inertia (scalar moment): nall
+  // values; 0 for a particle that does not move (fixed) or does not spin. v and w: 3 per
+  // particle for all nall particles, ghosts current on entry; on return updated for owned
+  // particles and ghosts alike. CG stops when ||residual|| <= tol ||B u*|| (2-norm over
+  // all bridges of all processes) or after maxit iterations; if B u* = 0 it returns at
+  // once with lambda = 0. Collective: every process calls it, with its own bridges.
+  Result solve(int nowned, int nall, const double *inv_mass, const double *inv_inertia, double *v,
+               double *w, double dt, double tol, int maxit, BridgeExchange &exchange);
+
+  const std::vector<Bridge> &bridges() const { return bridges_; }
+
+  // Sum over this process's bridges of lambda . (g* + g)/2, g* and g the bridge's relative
+  // velocities before and after the last solve (0 if the bridges changed since). Summed
+  // over processes it is exactly minus the change of kinetic energy (translational plus
+  // spin) of the solve, for any lambda: dKE = (u + u*)^T M (u - u*)/2 = -(u + u*)^T B^T
+  // lambda/2 = -lambda . (g + g*)/2. A fixed particle (inverse mass 0) at rest adds
+  // nothing; one that moves with u_p puts in the work u_p . (B^T lambda)_p, which this sum
+  // then contains as well (dissipation = -dKE + that work). The caller reduces it.
+  double dissipation() const;
+
+ private:
+  void scatter(const std::vector<double> &lam, int nall);
+  void apply_inverse_mass(int nowned, const double *inv_mass, const double *inv_inertia);
+  void gather(const double *dv, int stride, const double *dw, std::vector<double> &g) const;
+  void apply(const std::vector<double> &p, std::vector<double> &q, int nowned, int nall,
+             const double *inv_mass, const double *inv_inertia, double dt, BridgeExchange &ex);
+  void precondition(const std::vector<double> &r, std::vector<double> &z) const;
+  double dot(const std::vector<double> &a, const std::vector<double> &b, BridgeExchange &ex) const;
+
+  int dim_;
+  bool solved_ = false;  // dissipation() refers to the current bridges
+  std::vector<Bridge> bridges_;
+  std::vector<double> work_;               // 6 per particle: impulses, then velocity changes
+  std::vector<double> block_;              // 9 per bridge: inverse of the diagonal block
+  std::vector<double> gstar_, gend_;       // 3 per bridge: g before and after the solve
+  std::vector<double> x_, r_, z_, p_, q_;  // CG vectors, 3 per bridge
+};
+
+}    // namespace wetagg
+
+#endif
