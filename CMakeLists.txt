@@ -30,14 +30,16 @@ add_library(wetagg_core STATIC
   src/core/rigid_frame.cpp
   src/core/shape.cpp
   src/core/restitution_table.cpp
-  src/core/bridge_network.cpp)
+  src/core/bridge_network.cpp
+  src/core/affine_skin.cpp)
 target_include_directories(wetagg_core PUBLIC ${CMAKE_SOURCE_DIR}/src)
 target_link_libraries(wetagg_core PUBLIC Eigen3::Eigen)
 target_compile_options(wetagg_core PRIVATE -Wall -Wextra)
 
 # the plugin: one loader registering every style
 set(WETAGG_STYLE_SOURCES src/pair_hard_overlap.cpp src/fix_hard_overlap_stats.cpp src/fix_flip_guard.cpp
-  src/fix_binder_stokes.cpp src/fix_recenter_shear.cpp src/compute_agglomerate.cpp src/wetagg_info.cpp)
+  src/fix_binder_stokes.cpp src/fix_recenter_shear.cpp src/compute_agglomerate.cpp src/wetagg_info.cpp
+  src/fix_neighbor_shear.cpp)
 add_library(wetaggplugin MODULE
   src/wetaggplugin.cpp ${WETAGG_STYLE_SOURCES})
 target_compile_definitions(wetaggplugin PRIVATE WETAGG_VERSION="${PROJECT_VERSION}")

@@ -14,6 +14,7 @@
 #include "fix_binder_stokes.h"
 #include "fix_flip_guard.h"
 #include "fix_hard_overlap_stats.h"
+#include "fix_neighbor_shear.h"
 #include "fix_recenter_shear.h"
 #include "pair_hard_overlap.h"
 #include "wetagg_info.h"
@@ -97,6 +98,9 @@ extern "C" void lammpsplugin_init(void *lmpptr, void *handle, void *regfunc)
   register_style(reg, handle, lmpptr, "fix", "recenter/shear",
                  "holds a group's centre of mass at the box centre in Lees-Edwards shear",
                  (void *) &make_with_args<FixRecenterShear>, true);
+  register_style(reg, handle, lmpptr, "fix", "neighbor/shear",
+                 "neighbor-list rebuilds from displacements relative to the box's deformation",
+                 (void *) &make_with_args<FixNeighborShear>, true);
   register_style(reg, handle, lmpptr, "compute", "agglomerate",
                  "major axis, elongation, orientation and gyration of a group",
                  (void *) &make_with_args<ComputeAgglomerate>, true);

@@ -3,7 +3,8 @@ find_package(GTest REQUIRED)
 
 add_executable(test_core unit/test_hard_collision.cpp unit/test_restitution_table.cpp
   unit/test_contact_solver.cpp unit/test_agglomerate_core.cpp unit/test_binder_separation.cpp
-  unit/test_binder_network.cpp unit/test_bridge_network.cpp)
+  unit/test_binder_network.cpp unit/test_bridge_network.cpp
+  unit/test_affine_skin.cpp)
 target_link_libraries(test_core PRIVATE wetagg_core GTest::gtest_main)
 target_compile_definitions(test_core PRIVATE WETAGG_POTENTIALS_DIR="${CMAKE_SOURCE_DIR}/potentials")
 gtest_discover_tests(test_core PROPERTIES LABELS unit)
@@ -50,6 +51,7 @@ wetagg_python_test(deck_restart deck/test_restart.py deck 300)
 wetagg_python_test(deck_setpoint deck/test_setpoint.py deck 600)
 wetagg_python_test(deck_agglomerate_fixes deck/test_agglomerate_fixes.py deck 600)
 wetagg_python_test(deck_recenter_flow deck/test_recenter_flow.py deck 600)
+wetagg_python_test(deck_neighbor_shear deck/test_neighbor_shear.py deck 600)
 wetagg_python_test(tools_bootstrap_fallback tools/test_bootstrap_fallback.py tools 300)
 wetagg_python_test(regression_table1 regression/table1.py regression 2400)
 wetagg_python_test(regression_agglomerate regression/agglomerate.py regression 2400)
