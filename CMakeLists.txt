@@ -23,12 +23,22 @@ list(APPEND CMAKE_MODULE_PATH ${CMAKE_SOURCE_DIR}/cmake)
 include(LAMMPSTree)        # LAMMPS_HEADER_DIR, WETAGG_LAMMPS_VERSION, target lammps_headers
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
+# AddressSanitizer + UndefinedBehaviorSanitizer for the package's own code (core, plugin,
+# unit tests); tools/run_sanitized.sh builds and tests with it. The deck tests then run
+# the unsanitized lmp with the sanitizer runtimes preloaded (tests/CMakeLists.txt).
+option(WETAGG_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+if(WETAGG_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 # physics without LAMMPS types, unit-tested alone
 add_library(wetagg_core STATIC
   src/core/hard_collision.cpp
   src/core/contact_solver.cpp
   src/core/rigid_frame.cpp
   src/core/shape.cpp
+  src/core/fragments.cpp
   src/core/restitution_table.cpp
   src/core/bridge_network.cpp
   src/core/affine_skin.cpp)
@@ -38,7 +48,7 @@ target_compile_options(wetagg_core PRIVATE -Wall -Wextra)
 
 # the plugin: one loader registering every style
 set(WETAGG_STYLE_SOURCES src/pair_hard_overlap.cpp src/fix_hard_overlap_stats.cpp src/fix_flip_guard.cpp
-  src/fix_binder_stokes.cpp src/fix_recenter_shear.cpp src/compute_agglomerate.cpp src/wetagg_info.cpp
+  src/fix_binder_stokes.cpp src/fix_binder_bridges.cpp src/fix_recenter_shear.cpp src/compute_agglomerate.cpp src/compute_fragments.cpp src/wetagg_info.cpp
   src/fix_neighbor_shear.cpp)
 add_library(wetaggplugin MODULE
   src/wetaggplugin.cpp ${WETAGG_STYLE_SOURCES})

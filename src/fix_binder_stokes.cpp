@@ -23,6 +23,7 @@
 #include "error.h"
 #include "force.h"
 #include "group.h"
+#include "group_frame.h"
 #include "lees_edwards.h"
 #include "modify.h"
 #include "neigh_list.h"
@@ -161,18 +162,8 @@ void FixBinderStokes::initial_integrate(int)
 
   // 1. rigid-body frame of the whole group, from unwrapped positions and velocities
   wetagg::RigidFrame frame;
-  double xu[3], off[3], vu[3];
-  for (int i = 0; i < nlocal; ++i) {
-    if (!(mask[i] & groupbit)) continue;
-    domain->unmap(x[i], image[i], xu);
-    wetagg::image_velocity_offset(domain, image[i], off);
-    for (int k = 0; k < 3; ++k) vu[k] = v[i][k] + off[k];
-    frame.add(wetagg::atom_mass(atom, i), xu, vu);
-  }
-  double all[wetagg::RigidFrame::NSUMS];
-  MPI_Allreduce(frame.sums(), all, wetagg::RigidFrame::NSUMS, MPI_DOUBLE, MPI_SUM, world);
-  for (int k = 0; k < wetagg::RigidFrame::NSUMS; ++k) frame.sums()[k] = all[k];
-  frame.solve(dim);
+  wetagg::group_rigid_frame(atom, domain, groupbit, world, frame);
+  double xu[3], off[3];
   const double *w = frame.omega(), *V = frame.velocity(), *c = frame.com();
   for (int k = 0; k < 3; ++k) centre[k] = c[k];
 

@@ -207,10 +207,13 @@ void PairHardOverlap::init_style()
                "use 'comm_modify vel yes'");
   wetagg::compat::request_size_newtoff_list(neighbor, this, instance_me);
 
-  // particles integrated by fix binder/stokes do not fly free after a collision
+  // particles integrated by fix binder/stokes, or held by the bridges of fix
+  // binder/bridges, do not fly free after a collision
   drag_groupbits = 0;
   for (int f = 0; f < modify->nfix; ++f)
-    if (strcmp(modify->fix[f]->style, "binder/stokes") == 0) drag_groupbits |= modify->fix[f]->groupbit;
+    if (strcmp(modify->fix[f]->style, "binder/stokes") == 0 ||
+        strcmp(modify->fix[f]->style, "binder/bridges") == 0)
+      drag_groupbits |= modify->fix[f]->groupbit;
 
   if (separation > 0.0 && !drag_groupbits)
     error->all(FLERR, "Pair style hard/overlap separate {} acts on particles held by a fix "

@@ -17,5 +17,6 @@ void WetaggInfo::command(int narg, char **arg)
     error->all(FLERR, "Command wetagg takes no arguments, got '{}'", arg[0]);
   if (comm->me == 0)
     utils::logmesg(lmp, "WETAGG {} loaded, built for LAMMPS {}: pair_style hard/overlap, "
-                   "fix hard/overlap/stats, fix binder/stokes, fix recenter/shear, compute agglomerate\n", WETAGG_VERSION, LAMMPS_VERSION);
+                   "fix hard/overlap/stats, fix binder/stokes, fix binder/bridges, fix neighbor/shear, "
+                   "fix recenter/shear, compute agglomerate\n", WETAGG_VERSION, LAMMPS_VERSION);
 }

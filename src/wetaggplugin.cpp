@@ -11,6 +11,8 @@
 #include "version.h"
 
 #include "compute_agglomerate.h"
+#include "compute_fragments.h"
+#include "fix_binder_bridges.h"
 #include "fix_binder_stokes.h"
 #include "fix_flip_guard.h"
 #include "fix_hard_overlap_stats.h"
@@ -95,6 +97,9 @@ extern "C" void lammpsplugin_init(void *lmpptr, void *handle, void *regfunc)
   register_style(reg, handle, lmpptr, "fix", "binder/stokes",
                  "Stokes drag of a binder relative to the agglomerate's rigid-body motion",
                  (void *) &make_with_args<FixBinderStokes>, true);
+  register_style(reg, handle, lmpptr, "fix", "binder/bridges",
+                 "viscous liquid bridges between wet particles, integrated implicitly",
+                 (void *) &make_with_args<FixBinderBridges>, true);
   register_style(reg, handle, lmpptr, "fix", "recenter/shear",
                  "holds a group's centre of mass at the box centre in Lees-Edwards shear",
                  (void *) &make_with_args<FixRecenterShear>, true);
@@ -104,6 +109,9 @@ extern "C" void lammpsplugin_init(void *lmpptr, void *handle, void *regfunc)
   register_style(reg, handle, lmpptr, "compute", "agglomerate",
                  "major axis, elongation, orientation and gyration of a group",
                  (void *) &make_with_args<ComputeAgglomerate>, true);
+  register_style(reg, handle, lmpptr, "compute", "fragments",
+                 "fragments of the bridge network: count, largest mass ratio, shape, chipped singles",
+                 (void *) &make_with_args<ComputeFragments>, true);
   register_style(reg, handle, lmpptr, "command", "wetagg", "reports the loaded WETAGG package",
                  (void *) &make_command<WetaggInfo>, false);
 }

@@ -4,7 +4,7 @@ find_package(GTest REQUIRED)
 add_executable(test_core unit/test_hard_collision.cpp unit/test_restitution_table.cpp
   unit/test_contact_solver.cpp unit/test_agglomerate_core.cpp unit/test_binder_separation.cpp
   unit/test_binder_network.cpp unit/test_bridge_network.cpp
-  unit/test_affine_skin.cpp)
+  unit/test_affine_skin.cpp unit/test_fragments.cpp)
 target_link_libraries(test_core PRIVATE wetagg_core GTest::gtest_main)
 target_compile_definitions(test_core PRIVATE WETAGG_POTENTIALS_DIR="${CMAKE_SOURCE_DIR}/potentials")
 gtest_discover_tests(test_core PROPERTIES LABELS unit)
@@ -33,6 +33,18 @@ set(WETAGG_TEST_ENV
   WETAGG_LAMMPS_VERSION=${WETAGG_LAMMPS_VERSION}
   LAMMPS_POTENTIALS=${CMAKE_SOURCE_DIR}/potentials
   OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1)
+if(WETAGG_SANITIZE)
+  # lmp itself is not sanitized: the runtimes must be loaded first for the plugin to use
+  # them. LAMMPS and MPI leak by design at exit, so leaks are not reported; any other
+  # finding ends the run with a non-zero exit, which fails the test.
+  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so OUTPUT_VARIABLE _asan
+                  OUTPUT_STRIP_TRAILING_WHITESPACE)
+  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libubsan.so OUTPUT_VARIABLE _ubsan
+                  OUTPUT_STRIP_TRAILING_WHITESPACE)
+  list(APPEND WETAGG_TEST_ENV "LD_PRELOAD=${_asan}:${_ubsan}"
+       "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1"
+       "UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
+endif()
 
 # each Python test file is one ctest test; WORKING_DIRECTORY keeps outputs in the build
 function(wetagg_python_test name script label timeout)
@@ -51,7 +63,10 @@ wetagg_python_test(deck_restart deck/test_restart.py deck 300)
 wetagg_python_test(deck_setpoint deck/test_setpoint.py deck 600)
 wetagg_python_test(deck_agglomerate_fixes deck/test_agglomerate_fixes.py deck 600)
 wetagg_python_test(deck_recenter_flow deck/test_recenter_flow.py deck 600)
+wetagg_python_test(deck_bridges deck/test_bridges.py deck 300)
+wetagg_python_test(deck_fragments deck/test_fragments.py deck 300)
 wetagg_python_test(deck_neighbor_shear deck/test_neighbor_shear.py deck 600)
 wetagg_python_test(tools_bootstrap_fallback tools/test_bootstrap_fallback.py tools 300)
+wetagg_python_test(tools_sweep tools/test_sweep.py tools 600)
 wetagg_python_test(regression_table1 regression/table1.py regression 2400)
 wetagg_python_test(regression_agglomerate regression/agglomerate.py regression 2400)

@@ -1,0 +1,756 @@
+/* ----------------------------------------------------------------------
+   WETAGG: fix binder/bridges.
+
+   Every step, in post_force (after pair hard/overlap's collisions of the force phase, so
+   that a collision's impulse is damped by the bridges before the next drift moves the
+   particles with the end-of-step velocity):
+     1. the ghosts' positions, velocities and spins are brought up to date (the pair style
+        changed owned velocities only): the owners' changes since pre_force are forwarded
+        and added, which leaves periodic and Lees-Edwards offsets as they were;
+     2. bridges whose surface gap exceeds the rupture distance are removed, and pairs of
+        group atoms closer than 'form' without a bridge get one (from a newton-off size
+        neighbor list; the owner of the smaller ID adds it);
+     3. the whole network takes one backward-Euler step (wetagg::BridgeNetwork, CG in
+        bridge space, conserving linear and angular momentum to round-off), with this
+        fix providing the reverse/forward communication and the global sums.
+   A bridge is stored only on the atom with the smaller ID, with its last impulse (the
+   CG warm start); the process owning that atom holds and solves it, finding the partner
+   by atom->map() and domain->closest_image().
+------------------------------------------------------------------------- */
+
+#include "fix_binder_bridges.h"
+
+#include "atom.h"
+#include "comm.h"
+#include "core/bridge_laws.h"
+#include "domain.h"
+#include "error.h"
+#include "force.h"
+#include "group.h"
+#include "group_frame.h"
+#include "memory.h"
+#include "neigh_list.h"
+#include "neighbor.h"
+#include "update.h"
+#include "utils.h"
+#include "wetagg_compat.h"
+#include "wetagg_output.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <stdexcept>
+
+using namespace LAMMPS_NS;
+using namespace FixConst;
+
+namespace {
+constexpr int NVECTOR = 8;
+constexpr int SYNC_WIDTH = 9;      // x, v, omega changes forwarded to the ghosts
+constexpr int SOLVE_WIDTH = 6;     // the network solve's impulses / velocity changes
+constexpr int NRESTART = 8;        // global restart values
+}    // namespace
+
+FixBinderBridges::FixBinderBridges(LAMMPS *lmp, int narg, char **arg) :
+    Fix(lmp, narg, arg), law(LAW_CONSTANT), tau(0.0), viscosity(0.0), hmin(0.0), tangential(true),
+    rupture(-1.0), form(0.0), tolerance(1e-8), max_iterations(1000), nbridge(nullptr),
+    partner(nullptr), impulse(nullptr), list(nullptr), exchange(this), comm_data(nullptr), comm_width(0),
+    nbridges(0.0), ruptures(0.0), formations(0.0), dissipated(0.0), rotations(0.0), omega_z(0.0),
+    last_iterations(0),
+    last_residual(0.0), last_solve_step(-1), initialised(0), warned(false), rmax(0.0)
+{
+  vector_flag = 1;
+  size_vector = NVECTOR;
+  global_freq = 1;
+  extvector = -1;
+  extlist = new int[NVECTOR]{1, 1, 1, 1, 0, 0, 0, 0};
+  restart_global = 1;
+  restart_peratom = 1;
+  comm_forward = SYNC_WIDTH;
+  comm_reverse = SOLVE_WIDTH;
+  maxexchange = 1 + 4 * MAXBRIDGE;
+
+  if (!atom->radius_flag || !atom->rmass_flag || !atom->omega_flag)
+    error->all(FLERR, "Fix {} needs per-atom spin (atom_style sphere): atom style {} has no "
+               "radius, per-atom mass and omega", style, atom->atom_style);
+  if (!atom->tag_enable)
+    error->all(FLERR, "Fix {} needs atom IDs (bridges are stored by partner ID)", style);
+  if (atom->map_style == Atom::MAP_NONE)
+    error->all(FLERR, "Fix {} needs an atom map to find bridge partners by ID: add "
+               "'atom_modify map array' before the simulation box is defined", style);
+
+  // law first: "law constant tau T" or "law lubrication viscosity MU hmin H"
+  if (narg < 5 || strcmp(arg[3], "law") != 0)
+    error->all(FLERR, "Fix {} needs 'law constant tau T' or 'law lubrication viscosity MU hmin H' "
+               "after the group, got '{}'", style, narg > 3 ? arg[3] : "");
+  if (strcmp(arg[4], "constant") == 0)
+    law = LAW_CONSTANT;
+  else if (strcmp(arg[4], "lubrication") == 0)
+    law = LAW_LUBRICATION;
+  else
+    error->all(FLERR, "Unknown fix {} law '{}' (expected constant or lubrication)", style, arg[4]);
+
+  bool have_tau = false, have_mu = false, have_hmin = false;
+  for (int iarg = 5; iarg < narg; iarg += 2) {
+    const char *key = arg[iarg];
+    const bool known = strcmp(key, "tau") == 0 || strcmp(key, "viscosity") == 0 ||
+        strcmp(key, "hmin") == 0 || strcmp(key, "tangential") == 0 || strcmp(key, "rupture") == 0 ||
+        strcmp(key, "form") == 0 || strcmp(key, "tolerance") == 0 || strcmp(key, "iterations") == 0;
+    if (!known)
+      error->all(FLERR, "Unknown fix {} keyword '{}' (expected tau, viscosity, hmin, tangential, "
+                 "rupture, form, tolerance or iterations)", style, key);
+    if (iarg + 2 > narg) error->all(FLERR, "Fix {} keyword '{}' needs a value", style, key);
+    const char *val = arg[iarg + 1];
+    if (strcmp(key, "tangential") == 0) {
+      if (strcmp(val, "yes") == 0)
+        tangential = true;
+      else if (strcmp(val, "no") == 0)
+        tangential = false;
+      else
+        error->all(FLERR, "Fix {} tangential '{}' is not 'yes' or 'no'", style, val);
+    } else if (strcmp(key, "rupture") == 0) {
+      if (strcmp(val, "none") == 0) {
+        rupture = -1.0;
+      } else {
+        rupture = utils::numeric(FLERR, val, false, lmp);
+        if (!(rupture >= 0.0))
+          error->all(FLERR, "Fix {} rupture {} must be a gap >= 0 or 'none'", style, val);
+      }
+    } else if (strcmp(key, "iterations") == 0) {
+      max_iterations = utils::inumeric(FLERR, val, false, lmp);
+      if (max_iterations < 1)
+        error->all(FLERR, "Fix {} iterations {} must be at least 1", style, val);
+    } else {
+      const double value = utils::numeric(FLERR, val, false, lmp);
+      if (strcmp(key, "tau") == 0) {
+        if (!(value > 0.0)) error->all(FLERR, "Fix {} tau {} must be positive", style, val);
+        tau = value;
+        have_tau = true;
+      } else if (strcmp(key, "viscosity") == 0) {
+        if (!(value > 0.0)) error->all(FLERR, "Fix {} viscosity {} must be positive", style, val);
+        viscosity = value;
+        have_mu = true;
+      } else if (strcmp(key, "hmin") == 0) {
+        if (!(value > 0.0)) error->all(FLERR, "Fix {} hmin {} must be positive", style, val);
+        hmin = value;
+        have_hmin = true;
+      } else if (strcmp(key, "form") == 0) {
+        if (!(value >= 0.0)) error->all(FLERR, "Fix {} form {} must be >= 0", style, val);
+        form = value;
+      } else if (strcmp(key, "tolerance") == 0) {
+        if (!(value > 0.0 && value < 1.0))
+          error->all(FLERR, "Fix {} tolerance {} must lie in (0,1)", style, val);
+        tolerance = value;
+      }
+    }
+  }
+  if (law == LAW_CONSTANT) {
+    if (!have_tau) error->all(FLERR, "Fix {} law constant needs 'tau T'", style);
+    if (have_mu || have_hmin)
+      error->all(FLERR, "Fix {} law constant takes tau, not viscosity or hmin", style);
+  } else {
+    if (!have_mu || !have_hmin)
+      error->all(FLERR, "Fix {} law lubrication needs 'viscosity MU' and 'hmin H'", style);
+    if (have_tau) error->all(FLERR, "Fix {} law lubrication takes viscosity and hmin, not tau", style);
+  }
+  if (rupture >= 0.0 && form > rupture)
+    error->all(FLERR, "Fix {} form {} exceeds rupture {}: new bridges would break at once", style,
+               form, rupture);
+
+  network = wetagg::BridgeNetwork(domain->dimension);
+
+  // with form > 0 the neighbor list must hold every pair of the group within 'form' of
+  // contact: the fix asks for a rebuild before atoms have moved far enough to miss one
+  if (form > 0.0) {
+    force_reneighbor = 1;
+    next_reneighbor = -1;
+  }
+
+  grow_arrays(atom->nmax);
+  atom->add_callback(Atom::GROW);
+  atom->add_callback(Atom::RESTART);
+  for (int i = 0; i < atom->nlocal; ++i) nbridge[i] = 0;
+}
+
+FixBinderBridges::~FixBinderBridges()
+{
+  atom->delete_callback(id, Atom::GROW);
+  atom->delete_callback(id, Atom::RESTART);
+  memory->destroy(nbridge);
+  memory->destroy(partner);
+  memory->destroy(impulse);
+  delete[] extlist;
+  extlist = nullptr;
+}
+
+int FixBinderBridges::setmask()
+{
+  return POST_NEIGHBOR | PRE_FORCE | POST_FORCE;
+}
+
+void FixBinderBridges::init()
+{
+  wetagg::keep_output_line_buffered(lmp);    // a log opened since the load too
+  if (!comm->ghost_velocity)
+    error->all(FLERR, "Fix {} needs ghost atoms to carry velocities and spins: use "
+               "'comm_modify vel yes'", style);
+  if (group->count(igroup) == 0)
+    error->all(FLERR, "Fix {} group {} is empty", style, group->names[igroup]);
+  if (neighbor->skin < form)
+    error->all(FLERR, "Fix {} form {} exceeds the neighbor skin {}: pairs at that gap are not "
+               "all in the neighbor list (raise the skin with 'neighbor')", style, form,
+               neighbor->skin);
+  const int *mask = atom->mask;
+  for (int i = 0; i < atom->nlocal; ++i)
+    if ((mask[i] & groupbit) && !(atom->radius[i] > 0.0 && atom->rmass[i] > 0.0))
+      error->one(FLERR, "Fix {}: atom {} has diameter {} and mass {}; bridged atoms need both "
+                 "positive", style, atom->tag[i], 2.0 * atom->radius[i], atom->rmass[i]);
+  wetagg::compat::request_size_newtoff_list(neighbor, this, instance_me);
+}
+
+void FixBinderBridges::init_list(int, NeighList *ptr)
+{
+  list = ptr;
+}
+
+/* ----------------------------------------------------------------------
+   Neighbor-list reach for formation at a gap 'form' > 0. The size list holds the pairs
+   closer than R_i + R_j + skin at its build; a pair missing from it has since closed its
+   gap by at most the two atoms' displacements. So when the largest displacement since the
+   build, plus the coming step's drift |v| dt, could let two atoms close (skin - form), the
+   fix has the list rebuilt on the next step (next_reneighbor), and every pair within
+   'form' is in the list when formation looks at it. With form = 0 (contact) LAMMPS's own
+   half-skin trigger is enough.
+------------------------------------------------------------------------- */
+
+void FixBinderBridges::setup_post_neighbor()
+{
+  post_neighbor();
+}
+
+void FixBinderBridges::post_neighbor()
+{
+  if (!(form > 0.0)) return;
+  double **x = atom->x;
+  const int nlocal = atom->nlocal;
+  xbuild.resize(3 * static_cast<size_t>(nlocal));
+  for (int i = 0; i < nlocal; ++i)
+    for (int k = 0; k < 3; ++k) xbuild[3 * i + k] = x[i][k];
+}
+
+void FixBinderBridges::check_list_reach()
+{
+  if (!(form > 0.0)) return;
+  double **x = atom->x, **v = atom->v;
+  const int *mask = atom->mask;
+  const int nlocal = atom->nlocal;
+  const double dt = update->dt;
+  if (xbuild.size() != 3 * static_cast<size_t>(nlocal)) {
+    next_reneighbor = update->ntimestep + 1;
+    return;
+  }
+  double local = 0.0;
+  for (int i = 0; i < nlocal; ++i) {
+    if (!(mask[i] & groupbit)) continue;
+    const double d[3] = {x[i][0] - xbuild[3 * i], x[i][1] - xbuild[3 * i + 1], x[i][2] - xbuild[3 * i + 2]};
+    const double moved = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]) +
+        std::sqrt(v[i][0] * v[i][0] + v[i][1] * v[i][1] + v[i][2] * v[i][2]) * dt;
+    local = std::max(local, moved);
+  }
+  double most = 0.0;
+  MPI_Allreduce(&local, &most, 1, MPI_DOUBLE, MPI_MAX, world);
+  if (2.0 * most > neighbor->skin - form) next_reneighbor = update->ntimestep + 1;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixBinderBridges::setup_pre_force(int vflag)
+{
+  pre_force(vflag);
+}
+
+void FixBinderBridges::setup(int)
+{
+  warned = false;
+  double local = 0.0;
+  for (int i = 0; i < atom->nlocal; ++i)
+    if (atom->mask[i] & groupbit) local = std::max(local, atom->radius[i]);
+  MPI_Allreduce(&local, &rmax, 1, MPI_DOUBLE, MPI_MAX, world);
+
+  // formation looks for contacts on a size-based list, whose reach (R_i + R_j + skin) is
+  // cut off at the pair style's cutoff plus skin: without a pair style it finds nothing
+  const double reach = 2.0 * rmax + neighbor->skin;
+  if (neighbor->cutneighmax < reach * (1.0 - 1e-12))
+    error->all(FLERR, "Fix {}: neighbor list cutoff {} is below the largest diameter plus skin {}: "
+               "bridges could not form (use a pair style that covers contact, e.g. pair_style "
+               "hard/overlap)", style, neighbor->cutneighmax, reach);
+
+  // the partner of a bridge up to its rupture length must be a ghost here: it was within
+  // the ghost cutoff at the last neighbor-list build, since which either end may have
+  // moved up to half the skin
+  if (rupture >= 0.0) {
+    const double need = 2.0 * rmax + rupture + neighbor->skin;
+    const double cut = comm->get_comm_cutoff();
+    if (cut < need)
+      error->all(FLERR, "Fix {}: ghost cutoff {} is too small for bridges up to the rupture "
+                 "distance: need largest diameter {} + rupture {} + skin {} = {} (use "
+                 "'comm_modify cutoff {}')", style, cut, 2.0 * rmax, rupture, neighbor->skin,
+                 need, need);
+  }
+  bridge_step(true);
+}
+
+// x, v and omega of the owned atoms before the force phase (the ghosts agree with them)
+void FixBinderBridges::pre_force(int)
+{
+  double **x = atom->x, **v = atom->v, **omega = atom->omega;
+  const int nlocal = atom->nlocal;
+  snapshot.resize(static_cast<size_t>(SYNC_WIDTH) * nlocal);
+  for (int i = 0; i < nlocal; ++i) {
+    double *s = &snapshot[static_cast<size_t>(SYNC_WIDTH) * i];
+    for (int k = 0; k < 3; ++k) {
+      s[k] = x[i][k];
+      s[3 + k] = v[i][k];
+      s[6 + k] = omega[i][k];
+    }
+  }
+}
+
+void FixBinderBridges::post_force(int)
+{
+  bridge_step(false);
+  count_rotation();
+}
+
+// The group's turns, as fix binder/stokes counts them: its rigid-body angular velocity
+// (from its angular momentum and inertia, unwrapped positions and Lees-Edwards-continuous
+// velocities) after the step, integrated over the step.
+void FixBinderBridges::count_rotation()
+{
+  wetagg::RigidFrame frame;
+  wetagg::group_rigid_frame(atom, domain, groupbit, world, frame);
+  omega_z = frame.omega()[2];
+  rotations += omega_z * update->dt / (2.0 * M_PI);
+}
+
+/* ----------------------------------------------------------------------
+   The ghosts' x, v and omega are those of the step's forward communication; the pair
+   style has since changed the owned velocities (and, with 'separate', positions). The
+   owners' changes are forwarded and added: differences do not depend on periodic or
+   Lees-Edwards image offsets, so the ghosts end up current with their offsets intact.
+------------------------------------------------------------------------- */
+
+void FixBinderBridges::sync_ghosts()
+{
+  double **x = atom->x, **v = atom->v, **omega = atom->omega;
+  const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
+  if (snapshot.size() != static_cast<size_t>(SYNC_WIDTH) * nlocal)
+    error->one(FLERR, "Fix {}: atom count changed between pre_force and post_force", style);
+  delta.assign(static_cast<size_t>(SYNC_WIDTH) * nall, 0.0);
+  for (int i = 0; i < nlocal; ++i) {
+    const double *s = &snapshot[static_cast<size_t>(SYNC_WIDTH) * i];
+    double *d = &delta[static_cast<size_t>(SYNC_WIDTH) * i];
+    for (int k = 0; k < 3; ++k) {
+      d[k] = x[i][k] - s[k];
+      d[3 + k] = v[i][k] - s[3 + k];
+      d[6 + k] = omega[i][k] - s[6 + k];
+    }
+  }
+  forward(delta, SYNC_WIDTH);
+  for (int i = nlocal; i < nall; ++i) {
+    const double *d = &delta[static_cast<size_t>(SYNC_WIDTH) * i];
+    for (int k = 0; k < 3; ++k) {
+      x[i][k] += d[k];
+      v[i][k] += d[3 + k];
+      omega[i][k] += d[6 + k];
+    }
+  }
+}
+
+int FixBinderBridges::find_bridge(int holder, tagint other) const
+{
+  for (int k = 0; k < nbridge[holder]; ++k)
+    if (partner[holder][k] == other) return k;
+  return -1;
+}
+
+// the last bridge of atom i takes the place of the one in 'slot'
+void FixBinderBridges::remove_bridge(int i, int slot)
+{
+  const int last = --nbridge[i];
+  if (slot != last) {
+    partner[i][slot] = partner[i][last];
+    for (int k = 0; k < 3; ++k) impulse[i][3 * slot + k] = impulse[i][3 * last + k];
+  }
+}
+
+/* ----------------------------------------------------------------------
+   Rupture, then formation, from the current positions (after the step's drift). Fills
+   'held' with this process's bridges and their partners' closest images.
+------------------------------------------------------------------------- */
+
+void FixBinderBridges::update_topology(int &nrupt, int &nform)
+{
+  double **x = atom->x;
+  const double *radius = atom->radius;
+  const int *mask = atom->mask;
+  const tagint *tag = atom->tag;
+  const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
+  held.clear();
+
+  for (int i = 0; i < nlocal; ++i) {
+    if (!nbridge[i]) continue;
+    if (!(mask[i] & groupbit)) {
+      nbridge[i] = 0;    // left the group between runs: its bridges go (not a rupture)
+      continue;
+    }
+    for (int k = 0; k < nbridge[i];) {
+      const tagint tj = partner[i][k];
+      int j = atom->map(tj);
+      if (j < 0 || j >= nall || tag[j] != tj)
+        error->one(FLERR, "Fix {}: partner atom {} of a bridge of atom {} is neither owned nor a "
+                   "ghost on this process on step {} (deleted, or farther than the ghost cutoff: "
+                   "raise 'comm_modify cutoff')", style, tj, tag[i], update->ntimestep);
+      j = domain->closest_image(i, j);
+      if (!(mask[j] & groupbit)) {
+        remove_bridge(i, k);    // partner left the group
+        continue;
+      }
+      const double d[3] = {x[j][0] - x[i][0], x[j][1] - x[i][1], x[j][2] - x[i][2]};
+      const double gap = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]) - radius[i] - radius[j];
+      if (rupture >= 0.0 && gap > rupture) {
+        remove_bridge(i, k);
+        ++nrupt;
+        continue;
+      }
+      held.push_back({tag[i], tj, i, j, k});
+      ++k;
+    }
+  }
+
+  // formation: each pair of the newton-off list with a ghost is also listed by the
+  // ghost's owner; only the owner of the smaller ID adds the bridge
+  if (list) {
+    for (int ii = 0; ii < list->inum; ++ii) {
+      const int i = list->ilist[ii];
+      if (!(mask[i] & groupbit)) continue;
+      const int *jlist = list->firstneigh[i];
+      for (int jj = 0; jj < list->numneigh[i]; ++jj) {
+        const int j = jlist[jj] & NEIGHMASK;
+        if (!(mask[j] & groupbit) || tag[i] == tag[j]) continue;
+        const double d[3] = {x[j][0] - x[i][0], x[j][1] - x[i][1], x[j][2] - x[i][2]};
+        const double reach = radius[i] + radius[j] + form;
+        if (d[0] * d[0] + d[1] * d[1] + d[2] * d[2] > reach * reach) continue;
+        int holder, other;
+        if (tag[i] < tag[j]) {
+          holder = i;
+          other = j;
+        } else if (j < nlocal) {
+          holder = j;
+          other = i;
+        } else {
+          continue;
+        }
+        if (find_bridge(holder, tag[other]) >= 0) continue;
+        if (nbridge[holder] >= MAXBRIDGE)
+          error->one(FLERR, "Fix {}: atom {} would hold more than {} bridges (to atoms with larger "
+                     "IDs) on step {}", style, tag[holder], MAXBRIDGE, update->ntimestep);
+        const int slot = nbridge[holder]++;
+        partner[holder][slot] = tag[other];
+        for (int k = 0; k < 3; ++k) impulse[holder][3 * slot + k] = 0.0;
+        held.push_back({tag[holder], tag[other], holder, domain->closest_image(holder, other), slot});
+        ++nform;
+      }
+    }
+  }
+
+  // a fixed order (by IDs) makes the solve independent of the local atom order, so a
+  // restarted run repeats the uninterrupted one
+  std::sort(held.begin(), held.end(), [](const Held &a, const Held &b) {
+    return a.ti < b.ti || (a.ti == b.ti && a.tj < b.tj);
+  });
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixBinderBridges::bridge_step(bool at_setup)
+{
+  sync_ghosts();
+  int nrupt = 0, nform = 0;
+  update_topology(nrupt, nform);
+
+  double **x = atom->x;
+  const double *radius = atom->radius, *rmass = atom->rmass;
+  const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
+
+  // a continued run (or a restart) starts with the velocities of a step that was solved
+  // already: solving again would damp twice
+  const bool solve = !at_setup || update->ntimestep != last_solve_step;
+  double local_diss = 0.0;
+  if (solve) {
+    network.clear();
+    for (const Held &h : held) {
+      const int i = h.i, j = h.j;
+      const double d[3] = {x[j][0] - x[i][0], x[j][1] - x[i][1], x[j][2] - x[i][2]};
+      const double gap = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]) - radius[i] - radius[j];
+      wetagg::BridgeCoefficients c = law == LAW_CONSTANT
+          ? wetagg::constant_bridge_law(rmass[i], rmass[j], tau)
+          : wetagg::lubrication_bridge_law(radius[i], radius[j], gap, viscosity, hmin);
+      if (!tangential) c.ct = 0.0;
+      try {
+        network.add(i, j, x[i], x[j], radius[i], radius[j], c.cn, c.ct, &impulse[i][3 * h.slot]);
+      } catch (const std::exception &err) {
+        error->one(FLERR, "Fix {}: bridge of atoms {} and {} on step {}: {}", style, h.ti, h.tj,
+                   update->ntimestep, err.what());
+      }
+    }
+    const double inertia = domain->dimension == 2 ? 0.5 : 0.4;    // disc, sphere
+    inv_mass.resize(nall);
+    inv_inertia.resize(nall);
+    for (int i = 0; i < nall; ++i) {
+      inv_mass[i] = 1.0 / rmass[i];
+      inv_inertia[i] = radius[i] > 0.0 ? 1.0 / (inertia * rmass[i] * radius[i] * radius[i]) : 0.0;
+    }
+    double *v = nall ? atom->v[0] : nullptr, *w = nall ? atom->omega[0] : nullptr;
+    wetagg::BridgeNetwork::Result res;
+    try {
+      res = network.solve(nlocal, nall, inv_mass.data(), inv_inertia.data(), v, w, update->dt,
+                          tolerance, max_iterations, exchange);
+    } catch (const std::exception &err) {
+      error->one(FLERR, "Fix {}: bridge solve on step {}: {}", style, update->ntimestep, err.what());
+    }
+    const auto &solved = network.bridges();
+    for (size_t b = 0; b < held.size(); ++b)
+      for (int k = 0; k < 3; ++k) impulse[held[b].i][3 * held[b].slot + k] = solved[b].lambda[k];
+    local_diss = network.dissipation();
+    last_iterations = res.iterations;
+    last_residual = res.residual;
+    last_solve_step = update->ntimestep;
+    // CG stopped on its own criterion unless it used up its iterations; the true residual
+    // it reports can then still exceed the tolerance by the round-off of the velocity
+    // update, once relative velocities are some 1e-13 of the velocities themselves
+    if (!res.converged && res.iterations >= max_iterations && !warned) {
+      warned = true;
+      if (comm->me == 0)
+        error->warning(FLERR, "Fix {}: bridge solve did not converge on step {}: relative "
+                       "residual {:.3g} after {} iterations (tolerance {:.3g}); warned once per run",
+                       style, update->ntimestep, res.residual, res.iterations, tolerance);
+    }
+  }
+
+  double mine[4] = {static_cast<double>(held.size()), static_cast<double>(nrupt),
+                    static_cast<double>(nform), local_diss};
+  double all[4];
+  MPI_Allreduce(mine, all, 4, MPI_DOUBLE, MPI_SUM, world);
+  nbridges = all[0];
+  ruptures += all[1];
+  if (initialised) formations += all[2];    // the initial bridges are not formations
+  initialised = 1;
+  dissipated += all[3];
+  check_list_reach();
+}
+
+/* ---------------------------------------------------------------------- */
+
+double FixBinderBridges::compute_vector(int n)
+{
+  switch (n) {
+    case 0: return nbridges;
+    case 1: return ruptures;
+    case 2: return formations;
+    case 3: return dissipated;
+    case 4: return last_iterations;
+    case 5: return last_residual;
+    case 6: return rotations;
+    case 7: return omega_z;
+    default: return 0.0;
+  }
+}
+
+double FixBinderBridges::memory_usage()
+{
+  const double nmax = atom->nmax;
+  double bytes = nmax * (sizeof(int) + MAXBRIDGE * (sizeof(tagint) + 3 * sizeof(double)));
+  bytes += (snapshot.capacity() + delta.capacity() + inv_mass.capacity() + inv_inertia.capacity()) *
+      sizeof(double);
+  bytes += held.capacity() * sizeof(Held);
+  return bytes;
+}
+
+/* ----------------------------------------------------------------------
+   per-atom topology: grows, moves and migrates with the atoms
+------------------------------------------------------------------------- */
+
+void FixBinderBridges::grow_arrays(int nmax)
+{
+  memory->grow(nbridge, nmax, "binder/bridges:nbridge");
+  memory->grow(partner, nmax, MAXBRIDGE, "binder/bridges:partner");
+  memory->grow(impulse, nmax, 3 * MAXBRIDGE, "binder/bridges:impulse");
+}
+
+void FixBinderBridges::copy_arrays(int i, int j, int)
+{
+  nbridge[j] = nbridge[i];
+  for (int k = 0; k < nbridge[i]; ++k) partner[j][k] = partner[i][k];
+  for (int k = 0; k < 3 * nbridge[i]; ++k) impulse[j][k] = impulse[i][k];
+}
+
+void FixBinderBridges::set_arrays(int i)
+{
+  nbridge[i] = 0;
+}
+
+int FixBinderBridges::pack_exchange(int i, double *buf)
+{
+  int m = 0;
+  buf[m++] = nbridge[i];
+  for (int k = 0; k < nbridge[i]; ++k) {
+    buf[m++] = ubuf(partner[i][k]).d;
+    for (int c = 0; c < 3; ++c) buf[m++] = impulse[i][3 * k + c];
+  }
+  return m;
+}
+
+int FixBinderBridges::unpack_exchange(int nlocal, double *buf)
+{
+  int m = 0;
+  nbridge[nlocal] = static_cast<int>(buf[m++]);
+  for (int k = 0; k < nbridge[nlocal]; ++k) {
+    partner[nlocal][k] = static_cast<tagint>(ubuf(buf[m++]).i);
+    for (int c = 0; c < 3; ++c) impulse[nlocal][3 * k + c] = buf[m++];
+  }
+  return m;
+}
+
+int FixBinderBridges::pack_restart(int i, double *buf)
+{
+  // buf[0]: this fix's number of values, as every fix's restart data begins
+  int m = 1;
+  buf[m++] = nbridge[i];
+  for (int k = 0; k < nbridge[i]; ++k) {
+    buf[m++] = ubuf(partner[i][k]).d;
+    for (int c = 0; c < 3; ++c) buf[m++] = impulse[i][3 * k + c];
+  }
+  buf[0] = m;
+  return m;
+}
+
+void FixBinderBridges::unpack_restart(int nlocal, int nth)
+{
+  double **extra = atom->extra;
+  int m = 0;
+  for (int i = 0; i < nth; ++i) m += static_cast<int>(extra[nlocal][m]);
+  ++m;
+  nbridge[nlocal] = static_cast<int>(extra[nlocal][m++]);
+  for (int k = 0; k < nbridge[nlocal]; ++k) {
+    partner[nlocal][k] = static_cast<tagint>(ubuf(extra[nlocal][m++]).i);
+    for (int c = 0; c < 3; ++c) impulse[nlocal][3 * k + c] = extra[nlocal][m++];
+  }
+}
+
+int FixBinderBridges::size_restart(int nlocal)
+{
+  return 2 + 4 * nbridge[nlocal];
+}
+
+int FixBinderBridges::maxsize_restart()
+{
+  return 2 + 4 * MAXBRIDGE;
+}
+
+void FixBinderBridges::write_restart(FILE *fp)
+{
+  if (comm->me == 0) {
+    const double state[NRESTART] = {ruptures, formations, dissipated,
+                                    static_cast<double>(last_iterations), last_residual,
+                                    static_cast<double>(last_solve_step),
+                                    static_cast<double>(initialised), rotations};
+    const int size = sizeof(state);
+    fwrite(&size, sizeof(int), 1, fp);
+    fwrite(state, sizeof(double), NRESTART, fp);
+  }
+}
+
+void FixBinderBridges::restart(char *buf)
+{
+  const auto state = reinterpret_cast<double *>(buf);
+  ruptures = state[0];
+  formations = state[1];
+  dissipated = state[2];
+  last_iterations = static_cast<int>(state[3]);
+  last_residual = state[4];
+  last_solve_step = static_cast<bigint>(state[5]);
+  initialised = static_cast<int>(state[6]);
+  rotations = state[7];
+}
+
+/* ----------------------------------------------------------------------
+   communication: comm_data holds comm_width values per atom (owned and ghost). Forward
+   copies owners' rows to their ghosts with no periodic or Lees-Edwards offset (the rows are
+   changes, never absolute velocities); reverse adds ghosts' rows into their owners.
+------------------------------------------------------------------------- */
+
+int FixBinderBridges::pack_forward_comm(int n, int *list_, double *buf, int, int *)
+{
+  int m = 0;
+  for (int ii = 0; ii < n; ++ii) {
+    const double *row = comm_data + static_cast<size_t>(comm_width) * list_[ii];
+    for (int k = 0; k < comm_width; ++k) buf[m++] = row[k];
+  }
+  return m;
+}
+
+void FixBinderBridges::unpack_forward_comm(int n, int first, double *buf)
+{
+  int m = 0;
+  for (int i = first; i < first + n; ++i) {
+    double *row = comm_data + static_cast<size_t>(comm_width) * i;
+    for (int k = 0; k < comm_width; ++k) row[k] = buf[m++];
+  }
+}
+
+int FixBinderBridges::pack_reverse_comm(int n, int first, double *buf)
+{
+  int m = 0;
+  for (int i = first; i < first + n; ++i) {
+    const double *row = comm_data + static_cast<size_t>(comm_width) * i;
+    for (int k = 0; k < comm_width; ++k) buf[m++] = row[k];
+  }
+  return m;
+}
+
+void FixBinderBridges::unpack_reverse_comm(int n, int *list_, double *buf)
+{
+  int m = 0;
+  for (int ii = 0; ii < n; ++ii) {
+    double *row = comm_data + static_cast<size_t>(comm_width) * list_[ii];
+    for (int k = 0; k < comm_width; ++k) row[k] += buf[m++];
+  }
+}
+
+void FixBinderBridges::reverse_add(std::vector<double> &data, int width)
+{
+  if (width > comm_reverse)
+    error->one(FLERR, "Fix {}: reverse communication of {} values (at most {})", style, width,
+               comm_reverse);
+  comm_data = data.data();
+  comm_width = width;
+  wetagg::compat::reverse_comm(comm, this, width);
+}
+
+void FixBinderBridges::forward(std::vector<double> &data, int width)
+{
+  if (width > comm_forward)
+    error->one(FLERR, "Fix {}: forward communication of {} values (at most {})", style, width,
+               comm_forward);
+  comm_data = data.data();
+  comm_width = width;
+  wetagg::compat::forward_comm(comm, this, width);
+}
+
+double FixBinderBridges::sum(double local)
+{
+  double all = 0.0;
+  MPI_Allreduce(&local, &all, 1, MPI_DOUBLE, MPI_SUM, world);
+  return all;
+}
