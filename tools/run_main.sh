@@ -16,8 +16,22 @@ out="$here/run/agglomerate-St$st"
 mkdir -p "$out"
 cd "$out"
 echo "[main] running examples/agglomerate at St_def = $st for 100 strain units in $out"
+rm -f log.lammps
 "$lmp" -in "$here/examples/agglomerate/in.agglomerate" -log log.lammps -screen none \
-  -var plugin "$here/build-stable/wetaggplugin.so" -var St "$st" -var strain 100 -var out agg "$@"
+  -var plugin "$here/build-stable/wetaggplugin.so" -var St "$st" -var strain 100 -var out agg "$@" &
+pid=$!
+# progress while it runs: the plugin keeps the log line-buffered, so each strain unit's
+# line appears as it is written (shown every 5 units); time left from the elapsed time and the strain done
+start=$(date +%s)
+while [ ! -f log.lammps ] && kill -0 "$pid" 2>/dev/null; do sleep 0.2; done
+tail -n +1 -F --pid="$pid" log.lammps 2>/dev/null | while read -r w what done _ total _ strain; do
+  [ "$w $what" = "WETAGG progress" ] || continue
+  [ $((done % 5)) -eq 0 ] || [ "$done" = "$total" ] || continue    # every 5 strain units
+  now=$(date +%s)
+  awk -v d="$done" -v t="$total" -v s="$strain" -v e="$((now - start))" 'BEGIN {
+    printf "[main] strain %5.1f (%d of %d strain units), %3d s elapsed, about %d s left\n", s, d, t, e, e * (t - d) / d }'
+done
+wait "$pid" || { echo "[main] ERROR: LAMMPS failed; end of $out/log.lammps:"; tail -n 20 log.lammps; exit 1; }
 grep -E "^WETAGG (N|done)" log.lammps
 grep -E "^Total wall time" log.lammps
 # Debian's interpreter: bootstrap.sh installs python3-numpy and python3-matplotlib for it

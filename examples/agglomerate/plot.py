@@ -35,7 +35,8 @@ def read_snapshot(path):
         lines = fh.read().splitlines()
     start = next(i for i, l in enumerate(lines) if l.startswith("ITEM: ATOMS"))
     rows = np.array([[float(x) for x in l.split()] for l in lines[start + 1:]])
-    return rows[:, 1], rows[:, 2], rows[:, 3]    # type, x, y
+    # type, x, y, and with bridges each disk's fragment (smallest atom ID in it; 0: dry)
+    return rows[:, 1], rows[:, 2], rows[:, 3], (rows[:, 4] if rows.shape[1] > 4 else None)
 
 
 def main():
@@ -70,11 +71,22 @@ def main():
     fig, axs = plt.subplots(1, len(snaps), figsize=(3.2 * len(snaps), 3.4))
     axs = np.atleast_1d(axs)
     for axis, path in zip(axs, snaps):
-        typ, x, y = read_snapshot(path)
+        typ, x, y, frag = read_snapshot(path)
         x, y = np.mod(x, 1.0), np.mod(y, 1.0)
         size = (axis.get_window_extent().width / 1.0 * a.diameter * 72 / fig.dpi) ** 2
         axis.scatter(x[typ == 1], y[typ == 1], s=size, c="0.8", linewidths=0)
-        axis.scatter(x[typ == 2], y[typ == 2], s=size, c="k", linewidths=0)
+        if frag is None:
+            axis.scatter(x[typ == 2], y[typ == 2], s=size, c="k", linewidths=0)
+        else:
+            # the largest fragment black, the others in colours, chipped singles red
+            wet = typ == 2
+            ids, counts = np.unique(frag[wet], return_counts=True)
+            order = ids[np.argsort(-counts, kind="stable")]
+            palette = ["k", "tab:blue", "tab:orange", "tab:green", "tab:purple", "tab:brown", "tab:olive"]
+            for rank, fid in enumerate(order):
+                members = wet & (frag == fid)
+                colour = "tab:red" if members.sum() == 1 else palette[min(rank, len(palette) - 1)]
+                axis.scatter(x[members], y[members], s=size, c=colour, linewidths=0)
         axis.set_aspect("equal")
         axis.set_xlim(0, 1)
         axis.set_ylim(0, 1)
