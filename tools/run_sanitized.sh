@@ -25,5 +25,8 @@ rc=${PIPESTATUS[0]}
 set -e
 if [ "$rc" -ne 0 ]; then echo "[sanitize] FAILED: ctest exit code $rc"; exit 1; fi
 if grep -qE "Skipped|Not Run|Disabled" "$log"; then echo "[sanitize] FAILED: a test was skipped"; exit 1; fi
-grep -E "tests passed" "$log" | tail -n1
+summary=$(grep -E "tests passed, [0-9]+ tests failed out of [0-9]+" "$log" | tail -n1 || true)
+total=$(sed -nE 's/.*out of ([0-9]+).*/\1/p' <<<"$summary")
+if [ -z "$total" ] || [ "$total" -eq 0 ]; then echo "[sanitize] FAILED: no test ran"; exit 1; fi
+echo "$summary"
 echo "[sanitize] no sanitizer findings"
