@@ -18,5 +18,5 @@ void WetaggInfo::command(int narg, char **arg)
   if (comm->me == 0)
     utils::logmesg(lmp, "WETAGG {} loaded, built for LAMMPS {}: pair_style hard/overlap, "
                    "fix hard/overlap/stats, fix binder/stokes, fix binder/bridges, fix neighbor/shear, "
-                   "fix recenter/shear, compute agglomerate\n", WETAGG_VERSION, LAMMPS_VERSION);
+                   "fix recenter/shear, compute agglomerate, compute fragments\n", WETAGG_VERSION, LAMMPS_VERSION);
 }
