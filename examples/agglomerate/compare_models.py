@@ -47,21 +47,23 @@ def main():
     ap.add_argument("--out", default="fig9_models.png")
     a = ap.parse_args()
     fig, ax = plt.subplots(figsize=(6.4, 4.4))
-    for dirs, model, marker, style in ((a.rigid, "paper's drag", "s", "--"), (a.bridges, "bridges", "o", "-")):
-        data = collect(dirs, a.strain)
-        for k, da in enumerate(sorted(data)):
+    models = [(collect(dirs, a.strain), model, marker, style)
+              for dirs, model, marker, style in ((a.rigid, "paper's drag", "s", "--"), (a.bridges, "bridges", "o", "-"))]
+    colour = {da: f"C{k}" for k, da in enumerate(sorted({da for data, *_ in models for da in data}))}
+    for data, model, marker, style in models:
+        for da in sorted(data):
             st = sorted(data[da])
             e = [np.mean(data[da][s]) for s in st]
-            ax.plot(st, e, marker=marker, ls=style, color=f"C{k}", ms=4,
+            ax.plot(st, e, marker=marker, ls=style, color=colour[da], ms=4,
                     label=f"{model}, d_a/d_p = {da / a.dp:.1f}")
     ax.axvline(0.02, color="0.5", lw=0.8, ls=":")
     ax.axvline(0.006, color="0.5", lw=0.8, ls="-.")
-    ax.text(0.02, 0.98, " paper's St*", rotation=90, va="top", fontsize=7, transform=ax.get_xaxis_transform())
-    ax.text(0.006, 0.98, " experiments", rotation=90, va="top", fontsize=7, transform=ax.get_xaxis_transform())
+    ax.text(0.02, 0.55, " paper's St*", rotation=90, va="top", fontsize=7, transform=ax.get_xaxis_transform())
+    ax.text(0.006, 0.55, " experiments", rotation=90, va="top", fontsize=7, transform=ax.get_xaxis_transform())
     ax.set_xscale("log")
     ax.set_xlabel("St_def")
     ax.set_ylabel(f"E at t* = {a.strain:g}")
-    ax.legend(fontsize=7, frameon=False)
+    ax.legend(fontsize=7, frameon=False, loc="upper left", bbox_to_anchor=(0.3, 1.0))
     fig.tight_layout()
     fig.savefig(a.out, dpi=110)
     print(f"wrote {a.out}")
