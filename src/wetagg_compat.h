@@ -15,6 +15,8 @@
 #include "neighbor.h"
 #include "pair.h"
 
+#include <type_traits>
+
 #ifndef WETAGG_LAMMPS_VERSION
 #error "WETAGG_LAMMPS_VERSION must be defined by the build system"
 #endif
@@ -26,33 +28,28 @@ namespace compat {
 
   // Half neighbor list whose cutoff follows the particle radii (like the granular
   // styles), with newton off whatever the global setting: pairs with a ghost appear
-  // on both ranks, so every rank updates its owned atoms and no impulse is lost.
-  inline void request_size_newtoff_list(LAMMPS_NS::Neighbor *neighbor, LAMMPS_NS::Pair *pair,
+  // on both ranks, so every rank updates its owned atoms and no impulse is lost. For the
+  // pair style (collisions) and for a fix (fix binder/bridges: formation on contact).
+  template <class Requestor>
+  inline void request_size_newtoff_list(LAMMPS_NS::Neighbor *neighbor, Requestor *requestor,
                                         int instance_me)
   {
+    static_assert(std::is_base_of<LAMMPS_NS::Pair, Requestor>::value ||
+                      std::is_base_of<LAMMPS_NS::Fix, Requestor>::value,
+                  "neighbor lists are requested by a pair style or a fix");
 #if WETAGG_NEW_NEIGHBOR_API
     (void) instance_me;
-    neighbor->add_request(pair, LAMMPS_NS::NeighConst::REQ_SIZE | LAMMPS_NS::NeighConst::REQ_NEWTON_OFF);
+    neighbor->add_request(requestor, LAMMPS_NS::NeighConst::REQ_SIZE | LAMMPS_NS::NeighConst::REQ_NEWTON_OFF);
 #else
-    int irequest = neighbor->request(pair, instance_me);
-    neighbor->requests[irequest]->size = 1;
-    neighbor->requests[irequest]->newton = 2;
-#endif
-  }
-
-  // The same list for a fix (fix binder/bridges: bridge formation on contact).
-  inline void request_size_newtoff_list(LAMMPS_NS::Neighbor *neighbor, LAMMPS_NS::Fix *fix,
-                                        int instance_me)
-  {
-#if WETAGG_NEW_NEIGHBOR_API
-    (void) instance_me;
-    neighbor->add_request(fix, LAMMPS_NS::NeighConst::REQ_SIZE | LAMMPS_NS::NeighConst::REQ_NEWTON_OFF);
-#else
-    int irequest = neighbor->request(fix, instance_me);
-    neighbor->requests[irequest]->pair = 0;
-    neighbor->requests[irequest]->fix = 1;
-    neighbor->requests[irequest]->size = 1;
-    neighbor->requests[irequest]->newton = 2;
+    // request() may reallocate the requests array: index it only afterwards
+    const int irequest = neighbor->request(requestor, instance_me);
+    LAMMPS_NS::NeighRequest *request = neighbor->requests[irequest];
+    if (std::is_base_of<LAMMPS_NS::Fix, Requestor>::value) {
+      request->pair = 0;
+      request->fix = 1;
+    }
+    request->size = 1;
+    request->newton = 2;
 #endif
   }
 
