@@ -7,7 +7,13 @@ The decks are the shipped ones, cut before their first run, with two changes tha
 initial state independent of the decomposition (create_atoms numbers atoms per rank, so the
 IDs, and with them the velocities LAMMPS draws per ID, depend on the rank count): the
 random velocities are drawn per position ('loop geom'), and atoms are matched between runs
-by their initial position (fix store/state), not by ID."""
+by their initial position (fix store/state), not by ID.
+
+Not every case can agree to round-off: the agglomerate's lattice neighbours touch exactly,
+and whether such a pair overlaps is decided by the last bit of its distance, which
+differs between decompositions (doc/validation.md, "Decomposition"). The cases here were
+chosen without looking at whether they pass; one that was tried and does not (bridges at
+St_def 2 on 4 ranks, a tie on step 1) is described there."""
 import os
 import re
 import sys
@@ -87,6 +93,9 @@ DECKS = [
     ("Table 2 agglomerate", os.path.join(SOURCE, "examples", "agglomerate", "in.agglomerate"),
      "write_dump     all custom", {"St": 0.018},
      ["c_shape[2]", "c_shape[3]", "v_rotations", "v_dissipated", "c_coll[1]", "f_stats[4]"]),
+    ("Table 2 agglomerate with breaking bridges", os.path.join(SOURCE, "examples", "agglomerate", "in.agglomerate"),
+     "write_dump     all custom", {"St": 0.18, "binder": "bridges", "rupture": 0.002},
+     ["c_shape[2]", "v_rotations", "v_dissipated", "f_bridges[1]", "f_bridges[2]", "c_frag[1]"]),
     ("Table 1 disks", os.path.join(SOURCE, "examples", "hopkins-louge", "in.hopkins-louge"),
      "timestep       ${dt0}", {"Ld": 50},
      ["c_pc[1]", "c_pc[2]", "c_pc[4]", "c_pk[4]", "c_coll[1]", "f_stats[4]"]),
