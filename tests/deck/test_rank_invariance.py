@@ -11,9 +11,10 @@ by their initial position (fix store/state), not by ID.
 
 Not every case can agree to round-off: the agglomerate's lattice neighbours touch exactly,
 and whether such a pair overlaps is decided by the last bit of its distance, which
-differs between decompositions (doc/validation.md, "Decomposition"). The cases here were
-chosen without looking at whether they pass; one that was tried and does not (bridges at
-St_def 2 on 4 ranks, a tie on step 1) is described there."""
+differs between decompositions (doc/validation.md, "Decomposition"). The bridges case was
+first tried at St_def 2, where 4 ranks meet such a tie on step 1 (3e-6 in velocities, then
+growing); it runs here at St_def 0.18, where no tie occurs in 50 steps; the St_def 2
+measurement is described in doc/validation.md."""
 import os
 import re
 import sys
