@@ -121,7 +121,8 @@ void ComputeFragments::init()
   bridges = find_bridges_fix();              // the fix may have been replaced since
   if (!atom->radius_flag)
     error->all(FLERR, "Compute {} needs per-atom diameters (atom_style sphere)", style);
-  if (group->count(igroup) == 0)
+  // a dynamic group is only filled at setup: gather() checks it then
+  if (!group->dynamic[igroup] && group->count(igroup) == 0)
     error->all(FLERR, "Compute {} group {} is empty", style, group->names[igroup]);
 }
 

@@ -29,6 +29,7 @@
 #include "group.h"
 #include "group_frame.h"
 #include "memory.h"
+#include "modify.h"
 #include "neigh_list.h"
 #include "neighbor.h"
 #include "update.h"
@@ -78,6 +79,11 @@ FixBinderBridges::FixBinderBridges(LAMMPS *lmp, int narg, char **arg) :
   if (atom->map_style == Atom::MAP_NONE)
     error->all(FLERR, "Fix {} needs an atom map to find bridge partners by ID: add "
                "'atom_modify map array' before the simulation box is defined", style);
+  // LAMMPS refuses a dynamic group only after init(), whose empty-group check would
+  // otherwise report the not yet filled group as empty
+  if (group->dynamic[igroup])
+    error->all(FLERR, "Fix {} group {} is dynamic: bridges hold a fixed set of atoms", style,
+               group->names[igroup]);
 
   // law first: "law constant tau T" or "law lubrication viscosity MU hmin H"
   if (narg < 5 || strcmp(arg[3], "law") != 0)
@@ -196,6 +202,20 @@ void FixBinderBridges::init()
                "'comm_modify vel yes'", style);
   if (group->count(igroup) == 0)
     error->all(FLERR, "Fix {} group {} is empty", style, group->names[igroup]);
+  // a rigid body's integrator sets its atoms' velocities from the body's motion, which
+  // would silently undo the bridges' impulses (fix rigid is in the RIGID package)
+  for (int f = 0; f < modify->nfix; ++f) {
+    const Fix *other = modify->fix[f];
+    if (!other->rigid_flag) continue;
+    int local = 0, both = 0;
+    for (int i = 0; i < atom->nlocal; ++i)
+      if ((atom->mask[i] & groupbit) && (atom->mask[i] & other->groupbit)) ++local;
+    MPI_Allreduce(&local, &both, 1, MPI_INT, MPI_SUM, world);
+    if (both)
+      error->all(FLERR, "Fix {}: fix {} ({}) integrates {} atoms of group {} as rigid bodies; "
+                 "bridged atoms must move freely (fix nve/sphere or fix binder/stokes)", style,
+                 other->id, other->style, both, group->names[igroup]);
+  }
   if (neighbor->skin < form)
     error->all(FLERR, "Fix {} form {} exceeds the neighbor skin {}: pairs at that gap are not "
                "all in the neighbor list (raise the skin with 'neighbor')", style, form,

@@ -111,8 +111,19 @@ void FixBinderStokes::init()
   wetagg::keep_output_line_buffered(lmp);    // a log opened since the load too
   if (viscosity > 0.0 && !atom->radius_flag)
     error->all(FLERR, "Fix {} viscosity needs per-atom diameters (atom_style sphere)", style);
-  if (group->count(igroup) == 0)
+  // a dynamic group is only filled at setup: initial_integrate checks it then
+  if (!group->dynamic[igroup] && group->count(igroup) == 0)
     error->all(FLERR, "Fix {} group {} is empty", style, group->names[igroup]);
+  // zero masses or (with viscosity) diameters would give the frame or tau a 0/0
+  for (int i = 0; i < atom->nlocal; ++i) {
+    if (!(atom->mask[i] & groupbit)) continue;
+    if (!(wetagg::atom_mass(atom, i) > 0.0))
+      error->one(FLERR, "Fix {}: atom {} of group {} has mass {}; it must be positive", style,
+                 atom->tag[i], group->names[igroup], wetagg::atom_mass(atom, i));
+    if (viscosity > 0.0 && !(atom->radius[i] > 0.0))
+      error->one(FLERR, "Fix {}: atom {} of group {} has diameter {}; viscosity needs positive "
+                 "diameters", style, atom->tag[i], group->names[igroup], 2.0 * atom->radius[i]);
+  }
   if (capture_contacts && !force->pair_match("hard/overlap", 1))
     error->all(FLERR, "Fix {} capture needs pair_style hard/overlap (its contact list)", style);
 
@@ -163,6 +174,11 @@ void FixBinderStokes::initial_integrate(int)
   // 1. rigid-body frame of the whole group, from unwrapped positions and velocities
   wetagg::RigidFrame frame;
   wetagg::group_rigid_frame(atom, domain, groupbit, world, frame);
+  // the mass is summed over all ranks: every rank takes this branch or none
+  if (!(frame.mass() > 0.0))
+    error->all(FLERR, "Fix {} group {} became empty on step {}: there is no agglomerate left "
+               "to hold (atoms lost or a dynamic group)", style, group->names[igroup],
+               update->ntimestep);
   double xu[3], off[3];
   const double *w = frame.omega(), *V = frame.velocity(), *c = frame.com();
   for (int k = 0; k < 3; ++k) centre[k] = c[k];

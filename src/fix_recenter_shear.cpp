@@ -67,7 +67,8 @@ void FixRecenterShear::init()
   if (r[0] != 0.0 || r[1] != 0.0 || r[2] != 0.0 || r[3] != 0.0 || r[4] != 0.0)
     error->all(FLERR, "Fix {} supports simple shear by the xy tilt only (fix deform xy erate); "
                "this box also changes its lengths or its xz/yz tilts", style);
-  if (group->count(igroup) == 0)
+  // a dynamic group is only filled at setup: recenter() checks it then
+  if (!group->dynamic[igroup] && group->count(igroup) == 0)
     error->all(FLERR, "Fix {} group {} is empty", style, group->names[igroup]);
 }
 
@@ -107,7 +108,11 @@ void FixRecenterShear::recenter()
   }
   double all[4];
   MPI_Allreduce(local, all, 4, MPI_DOUBLE, MPI_SUM, world);
-  if (all[0] <= 0.0) return;    // group emptied during the run: nothing to hold
+  // the group emptied during the run (atoms lost, a dynamic group): holding nothing
+  // would leave the frame drifting unnoticed (all[0] is the same on every rank)
+  if (!(all[0] > 0.0))
+    error->all(FLERR, "Fix {} group {} became empty on step {}: there is nothing left to hold "
+               "at the box centre", style, group->names[igroup], update->ntimestep);
 
   // centre: middle of the x range, the y range and the z range of the box (x does not
   // follow the tilt, so the centre stays put while the box shears)

@@ -226,8 +226,20 @@ void PairHardOverlap::init_style()
   // the cutoff of each type pair is the largest contact distance present
   const int ntypes = atom->ntypes;
   std::vector<double> local(ntypes + 1, 0.0);
-  for (int i = 0; i < atom->nlocal; ++i)
+  // a point particle (diameter 0) would pass through all others unseen, a massless one
+  // make the impulses 0/0: refuse both for the types this style collides (under
+  // pair_style hybrid, those it has coefficients for)
+  std::vector<char> covered(ntypes + 1, 0);
+  for (int t = 1; t <= ntypes; ++t)
+    for (int u = 1; u <= ntypes; ++u)
+      if (setflag[MIN(t, u)][MAX(t, u)]) covered[t] = 1;
+  for (int i = 0; i < atom->nlocal; ++i) {
+    if (covered[atom->type[i]] && !(atom->radius[i] > 0.0 && atom->rmass[i] > 0.0))
+      error->one(FLERR, "Pair style hard/overlap: atom {} (type {}) has diameter {} and mass {}; "
+                 "colliding particles need both positive", atom->tag[i], atom->type[i],
+                 2.0 * atom->radius[i], atom->rmass[i]);
     local[atom->type[i]] = MAX(local[atom->type[i]], atom->radius[i]);
+  }
   maxrad.assign(ntypes + 1, 0.0);
   MPI_Allreduce(local.data(), maxrad.data(), ntypes + 1, MPI_DOUBLE, MPI_MAX, world);
 }

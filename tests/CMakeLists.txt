@@ -55,7 +55,7 @@ function(wetagg_python_test name script label timeout)
 endfunction()
 
 wetagg_python_test(deck_load deck/test_load.py deck 120)
-wetagg_python_test(deck_errors deck/test_errors.py deck 300)
+wetagg_python_test(deck_bad_inputs deck/test_bad_inputs.py deck 300)
 wetagg_python_test(deck_batch_errors deck/test_batch_errors.py deck 300)
 wetagg_python_test(deck_conservation deck/test_conservation.py deck 300)
 wetagg_python_test(deck_newton_mpi deck/test_newton_mpi.py deck 600)

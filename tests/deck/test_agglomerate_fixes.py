@@ -1,12 +1,12 @@
 """fix binder/stokes and fix recenter/shear: conservation, exact relaxation, recentring,
-MPI independence, bad input. A cluster of disks (2D) or spheres (3D) held by a binder."""
+MPI independence (bad input: test_bad_inputs.py). A cluster of disks (2D) or spheres (3D) held by a binder."""
 import math
 import os
 import re
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-from wetagg_testlib import PREAMBLE, SOURCE, Checks, expect_error, run_ok, thermo  # noqa: E402
+from wetagg_testlib import PREAMBLE, SOURCE, Checks, run_ok, thermo  # noqa: E402
 
 c = Checks()
 
@@ -376,32 +376,5 @@ r = thermo(run_ok(reread, workdir=wcap)[0])[-1]
 c.check(r["f_drag[5]"] == 1 and r["v_nwet"] == 4 and r["v_nt2"] == 4,
         f"capture after restart: count {r['f_drag[5]']:.0f}, binder group {r['v_nwet']:.0f}, type 2 {r['v_nt2']:.0f}")
 
-base = cluster_deck(dim=2, run="run 10")
-FIX, GROUP, RUN = "binder/stokes tau 0.02", "fix drag all binder/stokes", "run 10"
-# (what, text replaced in the base deck, replacement, part of the expected message)
-BAD_INPUT = [
-    ("non-positive tau", FIX, "binder/stokes tau 0", "tau 0 must be positive"),
-    ("negative viscosity", FIX, "binder/stokes viscosity -1", "viscosity -1 must be positive"),
-    ("beta below 1", FIX, "binder/stokes viscosity 1 beta 0.9", "beta 0.9 must be at least 1"),
-    ("beta with tau", FIX, "binder/stokes tau 0.02 beta 1.1", "beta only enters tau from the viscosity"),
-    ("neither tau nor viscosity", FIX, "binder/stokes", "needs exactly one of"),
-    ("unknown keyword", FIX, "binder/stokes tau 0.02 drag 3", "Unknown fix binder/stokes keyword 'drag'"),
-    ("unknown group", GROUP, "fix drag nosuch binder/stokes", "nosuch"),
-    ("empty group", GROUP, "group none empty\nfix drag none binder/stokes", "group none is empty"),
-    ("double integration", "fix drag all " + FIX, "fix drag all " + FIX + "\nfix nve all nve", "also moves"),
-    ("recenter without Lees-Edwards box", RUN, "fix c all recenter/shear\n" + RUN, "needs a Lees-Edwards box"),
-    ("recenter with arguments", RUN, "fix c all recenter/shear 1\n" + RUN, "takes no arguments"),
-    ("compute agglomerate bad d0", RUN, "compute s all agglomerate d0 -1\n" + RUN, "d0 -1 must be positive"),
-    ("capture with no contacts", FIX, FIX + " capture 0 1", "capture contacts 0 must be at least 1"),
-    ("capture to a missing type", FIX, FIX + " capture 2 3", "capture type 3 is not an atom type (1-1)"),
-    ("capture without a type", FIX, FIX + " capture 2", "'capture' needs two values"),
-    ("capture with a non-integer type", FIX, FIX + " capture 2 x", "Expected integer"),
-]
-for what, old, new, needle in BAD_INPUT:
-    assert old in base, old
-    expect_error(c, what, base.replace(old, new), needle)
-no_pair = base.replace("pair_coeff * * 1.0", "pair_style zero 1.0\npair_coeff * *").replace(
-    "compute coll all pair hard/overlap", "variable none equal 0").replace("c_coll[1]", "v_none").replace(
-    FIX, FIX + " capture 2 1")
-expect_error(c, "capture without hard/overlap", no_pair, "capture needs pair_style hard/overlap")
+# bad input: tests/deck/test_bad_inputs.py
 c.finish()

@@ -5,7 +5,7 @@
    bridged cluster (2D and 3D) to round-off, 1 and 2 ranks, newton on and off, and 1 vs 2
    ranks trajectories; 3. rupture on the first step whose gap exceeds s_c; 4. formation
    on the step the gap comes within 'form'; 5. a cluster across the periodic (Lees-Edwards)
-   and processor boundaries, 1 vs 2 ranks; 6. restart; 7. bad input."""
+   and processor boundaries, 1 vs 2 ranks; 6. restart (bad input: test_bad_inputs.py)."""
 import math
 import os
 import random
@@ -13,7 +13,7 @@ import sys
 import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-from wetagg_testlib import PREAMBLE, Checks, expect_error, read_dump, run_lmp, run_ok, thermo  # noqa: E402
+from wetagg_testlib import PREAMBLE, Checks, read_dump, run_ok, thermo  # noqa: E402
 
 c = Checks()
 
@@ -522,77 +522,6 @@ read_restart half.restart
             f"{tf['f_br[4]']!r}/{tb['f_br[4]']!r}")
 
 
-# ---------------------------------------------------------------------------------------
-# 7. Bad input.
-# ---------------------------------------------------------------------------------------
-def bad(fix, atom_style="sphere", comm="comm_modify vel yes cutoff 3.0", mapping="atom_modify map array",
-        group="all", pre="", run="run 2", pair=True):
-    return f"""{PREAMBLE}
-units lj
-dimension 2
-atom_style {atom_style}
-{mapping}
-boundary p p p
-{comm}
-region box block -10 10 -10 10 -0.5 0.5 units box
-create_box 1 box
-create_atoms 1 single 0 0 0 units box
-create_atoms 1 single 1 0 0 units box
-{"set group all diameter 1.0" if atom_style == "sphere" else "mass * 1.0"}
-{"set group all mass 1.0" if atom_style == "sphere" else ""}
-group empty id 99
-neighbor 0.3 bin
-fix move all nve
-{"pair_style hard/overlap" if pair else ""}
-{"pair_coeff * * 0.0" if pair else ""}
-{pre}
-fix br {group} binder/bridges {fix}
-{run}
-"""
-
-
-CONST = "law constant tau 0.1"
-for name, deck, needle in (
-        ("tau 0", bad("law constant tau 0"), "tau 0 must be positive"),
-        ("negative tau", bad("law constant tau -1"), "tau -1 must be positive"),
-        ("viscosity 0", bad("law lubrication viscosity 0 hmin 0.01"), "viscosity 0 must be positive"),
-        ("negative viscosity", bad("law lubrication viscosity -2 hmin 0.01"), "viscosity -2 must be positive"),
-        ("hmin 0", bad("law lubrication viscosity 1 hmin 0"), "hmin 0 must be positive"),
-        ("negative rupture", bad(CONST + " rupture -0.1"), "rupture -0.1 must be a gap >= 0"),
-        ("negative form", bad(CONST + " form -0.01"), "form -0.01 must be >= 0"),
-        ("form above rupture", bad(CONST + " rupture 0.01 form 0.02"), "form 0.02 exceeds rupture 0.01"),
-        ("form above skin", bad(CONST + " form 0.5"), "form 0.5 exceeds the neighbor skin 0.3"),
-        ("tolerance 1", bad(CONST + " tolerance 1"), "tolerance 1 must lie in (0,1)"),
-        ("tolerance 0", bad(CONST + " tolerance 0"), "tolerance 0 must lie in (0,1)"),
-        ("iterations 0", bad(CONST + " iterations 0"), "iterations 0 must be at least 1"),
-        ("tangential maybe", bad(CONST + " tangential maybe"), "tangential 'maybe' is not 'yes' or 'no'"),
-        ("unknown keyword", bad(CONST + " capillary 1"), "Unknown fix binder/bridges keyword 'capillary'"),
-        ("keyword without value", bad(CONST + " rupture"), "keyword 'rupture' needs a value"),
-        ("unknown law", bad("law sticky tau 0.1"), "Unknown fix binder/bridges law 'sticky'"),
-        ("no law", bad("tau 0.1"), "needs 'law constant tau T' or 'law lubrication viscosity MU hmin H'"),
-        ("constant without tau", bad("law constant rupture 0.1"), "law constant needs 'tau T'"),
-        ("lubrication without hmin", bad("law lubrication viscosity 1"), "law lubrication needs 'viscosity MU' and 'hmin H'"),
-        ("constant with viscosity", bad("law constant tau 0.1 viscosity 1"), "law constant takes tau, not viscosity"),
-        ("atom style without spin", bad(CONST, atom_style="atomic", pair=False), "needs per-atom spin (atom_style sphere)"),
-        ("no atom map", bad(CONST, mapping=""), "needs an atom map"),
-        ("empty group", bad(CONST, group="empty"), "group empty is empty"),
-        ("no ghost velocities", bad(CONST, comm="", pair=False), "comm_modify vel yes"),
-        ("no pair style (no contact list)", bad(CONST, pair=False),
-         "neighbor list cutoff 0 is below the largest diameter plus skin 1.3"),
-        ("ghost cutoff below the rupture reach", bad(CONST + " rupture 0.5", comm="comm_modify vel yes"),
-         "ghost cutoff 1.3 is too small for bridges up to the rupture distance: need largest diameter 1 + "
-         "rupture 0.5 + skin 0.3 = 1.8")):
-    expect_error(c, name, deck, needle)
-
-# a partner that leaves the ghost region (no rupture, lubrication: the drag fades with the
-# gap) on 2 ranks, the pair straddling the processor boundary: error naming both IDs
-lost = bad("law lubrication viscosity 0.001 hmin 0.01 form 0.01", comm="comm_modify vel yes",
-           pre="velocity all set -2 0 0\ngroup g2 id 2\nvelocity g2 set 2 0 0\ndisplace_atoms all move -0.5 0 0",
-           run="timestep 0.05\nrun 200")
-rc, out, _ = run_lmp(lost, nprocs=2, timeout=120)
-ok = rc != 0 and "ERROR" in out and "partner atom 2 of a bridge of atom 1" in out
-if not ok:
-    print(out[-2500:])
-c.check(ok, f"partner beyond the ghost cutoff (2 ranks): exit {rc}, error names atoms 1 and 2 and the step")
-
+# bad input, including a partner lost beyond the ghost cutoff on 2 ranks:
+# tests/deck/test_bad_inputs.py
 c.finish()

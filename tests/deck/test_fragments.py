@@ -19,7 +19,7 @@ tensor. Checked on 1 and 2 ranks (identical), per-atom fragment IDs (and stock c
 + reduce/chunk on them), a subgroup (bridges to atoms outside it ignored), A and C alone,
 mass0/d0, norm yes. A chain across the y boundary of a tilted box (xy = 3) with a wrong
 image flag. Then A is pulled apart (its two halves kicked away from each other, rupture 0.05):
-one more fragment, the mass ratio that of the heavier half. Ties and bad input last."""
+one more fragment, the mass ratio that of the heavier half. Ties last (bad input: test_bad_inputs.py)."""
 import math
 import os
 import random
@@ -27,7 +27,7 @@ import sys
 import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-from wetagg_testlib import PREAMBLE, Checks, expect_error, read_dump, run_ok, thermo  # noqa: E402
+from wetagg_testlib import PREAMBLE, Checks, read_dump, run_ok, thermo  # noqa: E402
 
 c = Checks()
 L = 20.0                    # box -10 .. 10 in x and y
@@ -508,39 +508,5 @@ for a1, a2 in ((30.0, 120.0), (120.0, 30.0)):
             f"tie (pairs at {a1:.0f} and {a2:.0f} degrees, IDs 1-2 and 3-4): largest is the one with ID 1, "
             f"orientation {r['c_frag[7]']:.9f}, m_a/m_a0 0.5, broken")
 
-# ------------------------------------------------------------------------------------------
-# 4. bad input
-# ------------------------------------------------------------------------------------------
-def bad(args, pre=""):
-    return head() + f"""region box block -10 10 -10 10 -0.5 0.5 units box
-create_box 1 box
-create_atoms 1 single 0 0 0 units box
-create_atoms 1 single 1 0 0 units box
-set group all diameter 1.0
-set group all mass 1.0
-group empty id 99
-pair_style hard/overlap
-pair_coeff * * 0.0
-neighbor 0.3 bin
-fix move all nve/sphere disc
-fix br all binder/bridges law constant tau 0.05 form 1e-6
-{pre}
-compute {args}
-thermo_style custom step c_frag[1]
-run 0
-"""
-
-
-for name, d, needle in (
-        ("unknown fix ID", bad("frag all fragments nosuch"), "no fix with ID 'nosuch'"),
-        ("fix of another style", bad("frag all fragments move"), "fix move is of style 'nve/sphere', not binder/bridges"),
-        ("no fix ID", bad("frag all fragments"), "needs the ID of a fix binder/bridges"),
-        ("unknown keyword", bad("frag all fragments br mass 1.0"), "Unknown compute fragments keyword 'mass'"),
-        ("keyword without value", bad("frag all fragments br mass0"), "keyword mass0 needs a value"),
-        ("mass0 0", bad("frag all fragments br mass0 0"), "mass0 0 must be positive"),
-        ("negative mass0", bad("frag all fragments br mass0 -2.5"), "mass0 -2.5 must be positive"),
-        ("negative d0", bad("frag all fragments br d0 -1"), "d0 -1 must be positive"),
-        ("empty group", bad("frag empty fragments br"), "group empty is empty")):
-    expect_error(c, name, d, needle)
-
+# bad input: tests/deck/test_bad_inputs.py
 c.finish()

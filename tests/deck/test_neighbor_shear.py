@@ -8,7 +8,7 @@ import re
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-from wetagg_testlib import Checks, expect_error, gas_deck, read_dump, run_ok, thermo  # noqa: E402
+from wetagg_testlib import Checks, gas_deck, read_dump, run_ok, thermo  # noqa: E402
 
 c = Checks()
 STEPS = 200
@@ -96,11 +96,5 @@ builds = [int(b) for b in re.findall(r"Neighbor list builds = (\d+)", out)]
 c.check(len(builds) == 2 and builds[0] < 25 and builds[1] >= 50,
         f"after unfix LAMMPS rebuilds every step again: builds {builds} in two runs of 50 steps")
 
-expect_error(c, "neighbor/shear on a group", gas_deck(
-    run="group half id <= 100\nfix nb half neighbor/shear\nrun 1", data=DATA), "use group all, not half")
-expect_error(c, "neighbor/shear with an argument", gas_deck(
-    run="fix nb all neighbor/shear 5\nrun 1", data=DATA), "takes no arguments, got '5'")
-expect_error(c, "neighbor/shear without skin", gas_deck(
-    run="neighbor 0.0 bin\nfix nb all neighbor/shear\nrun 1", data=DATA), "needs a positive neighbor skin, got 0")
-
+# bad input: tests/deck/test_bad_inputs.py
 c.finish()
