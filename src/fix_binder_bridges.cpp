@@ -678,22 +678,36 @@ int FixBinderBridges::maxsize_restart()
   return 2 + 4 * MAXBRIDGE;
 }
 
+// Global restart data, format 2 (doubles): RESTART_MARKER, version, the NRESTART values of
+// format 1 (ruptures, formations, dissipated, iterations, residual, last solve step,
+// initialised, rotations), omega_z of the last step. Format 1 began with the ruptures
+// (>= 0), never with the negative marker.
+static constexpr double RESTART_MARKER = -5.0e7;
+static constexpr int RESTART_VERSION = 2;
+
 void FixBinderBridges::write_restart(FILE *fp)
 {
   if (comm->me == 0) {
-    const double state[NRESTART] = {ruptures, formations, dissipated,
-                                    static_cast<double>(last_iterations), last_residual,
-                                    static_cast<double>(last_solve_step),
-                                    static_cast<double>(initialised), rotations};
+    const double state[NRESTART + 3] = {RESTART_MARKER, RESTART_VERSION, ruptures, formations,
+                                        dissipated, static_cast<double>(last_iterations),
+                                        last_residual, static_cast<double>(last_solve_step),
+                                        static_cast<double>(initialised), rotations, omega_z};
     const int size = sizeof(state);
     fwrite(&size, sizeof(int), 1, fp);
-    fwrite(state, sizeof(double), NRESTART, fp);
+    fwrite(state, sizeof(double), NRESTART + 3, fp);
   }
 }
 
 void FixBinderBridges::restart(char *buf)
 {
-  const auto state = reinterpret_cast<double *>(buf);
+  auto state = reinterpret_cast<double *>(buf);
+  if (state[0] < 0.0) {
+    if (state[0] != RESTART_MARKER || state[1] != RESTART_VERSION)
+      error->all(FLERR, "Fix {}: restart data of an unknown format ({} {}; this WETAGG reads "
+                 "formats 1 and {})", style, state[0], state[1], RESTART_VERSION);
+    omega_z = state[2 + NRESTART];
+    state += 2;
+  }
   ruptures = state[0];
   formations = state[1];
   dissipated = state[2];

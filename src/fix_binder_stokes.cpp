@@ -250,23 +250,60 @@ double FixBinderStokes::compute_vector(int n)
   }
 }
 
+/* ----------------------------------------------------------------------
+   Restart data, format 2 (doubles): RESTART_MARKER, version, ranks, rotations, captured,
+   omega_z, then each rank's dissipated energy, so that a restart on as many ranks sums it
+   exactly as the uninterrupted run does (on another rank count rank 0 takes the total).
+   Format 1 was {dissipated total, rotations, captured}: its first value is >= 0, the
+   marker is negative.
+------------------------------------------------------------------------- */
+
+static constexpr double RESTART_MARKER = -7.0e7;
+static constexpr int RESTART_VERSION = 2;
+static constexpr int RESTART_HEAD = 6;
+
 void FixBinderStokes::write_restart(FILE *fp)
 {
-  double all = compute_scalar();
-  if (comm->me == 0) {
-    const double list[3] = {all, rotations, captured};
-    const int size = sizeof(list);
-    fwrite(&size, sizeof(int), 1, fp);
-    fwrite(list, sizeof(double), 3, fp);
-  }
+  const int nprocs = comm->nprocs;
+  std::vector<double> list(RESTART_HEAD + static_cast<size_t>(nprocs));
+  MPI_Gather(&dissipated, 1, MPI_DOUBLE, list.data() + RESTART_HEAD, 1, MPI_DOUBLE, 0, world);
+  if (comm->me != 0) return;
+  list[0] = RESTART_MARKER;
+  list[1] = RESTART_VERSION;
+  list[2] = nprocs;
+  list[3] = rotations;
+  list[4] = captured;
+  list[5] = omega_z;
+  const int size = static_cast<int>(list.size() * sizeof(double));
+  fwrite(&size, sizeof(int), 1, fp);
+  fwrite(list.data(), sizeof(double), list.size(), fp);
 }
 
 void FixBinderStokes::restart(char *buf)
 {
   const auto list = reinterpret_cast<double *>(buf);
-  dissipated = comm->me == 0 ? list[0] : 0.0;    // a per-rank sum: keep the total on rank 0
-  rotations = list[1];
-  captured = list[2];
+  if (list[0] >= 0.0) {
+    // format 1: the total on rank 0; omega_z of the last step was not stored
+    dissipated = comm->me == 0 ? list[0] : 0.0;
+    rotations = list[1];
+    captured = list[2];
+    return;
+  }
+  if (list[0] != RESTART_MARKER || list[1] != RESTART_VERSION)
+    error->all(FLERR, "Fix {}: restart data of an unknown format ({} {}; this WETAGG reads "
+               "formats 1 and {})", style, list[0], list[1], RESTART_VERSION);
+  const int written_on = static_cast<int>(list[2]);
+  rotations = list[3];
+  captured = list[4];
+  omega_z = list[5];
+  const double *per_rank = list + RESTART_HEAD;
+  if (written_on == comm->nprocs) {
+    dissipated = per_rank[comm->me];
+  } else {
+    dissipated = 0.0;
+    if (comm->me == 0)
+      for (int p = 0; p < written_on; ++p) dissipated += per_rank[p];
+  }
 }
 
 /* ----------------------------------------------------------------------

@@ -27,6 +27,8 @@ class FixHardOverlapStats : public Fix {
   void setup(int) override;
   void end_of_step() override;
   double compute_vector(int) override;
+  void write_restart(FILE *) override;
+  void restart(char *) override;
 
  protected:
   double target;                 // set point of the mean overlap, 0 if none
@@ -37,6 +39,12 @@ class FixHardOverlapStats : public Fix {
   wetagg::OverlapStats total;    // reduced over ranks
   bigint reduced_at;             // step at which 'total' was reduced
   bigint nsteps_reduced;
+
+  // sums of the run that a restart file written during that run holds, taken up again by
+  // the first run after read_restart if it starts at the step they were written at
+  bool resume;
+  bigint resume_step, resume_nsteps;
+  wetagg::OverlapStats resume_local;
 };
 
 }    // namespace LAMMPS_NS

@@ -45,6 +45,7 @@ FixNeighborShear::FixNeighborShear(LAMMPS *lmp, int narg, char **arg) :
   size_vector = 4;
   global_freq = 1;
   extvector = 0;
+  restart_global = 1;
   for (double &v : hhold) v = 0.0;
   for (double &v : lohold) v = 0.0;
 }
@@ -128,4 +129,35 @@ double FixNeighborShear::compute_vector(int n)
     case 3: return last_stretch;
     default: return 0.0;
   }
+}
+
+/* ----------------------------------------------------------------------
+   Restart data (doubles): RESTART_MARKER, version, rebuilds asked for, steps checked, and
+   the last check's displacement and stretch, so the counters go on. The positions held at
+   the last build are not needed: every run, a restarted one too, starts with a build.
+------------------------------------------------------------------------- */
+
+static constexpr double RESTART_MARKER = -4.0e7;
+static constexpr int RESTART_VERSION = 1;
+
+void FixNeighborShear::write_restart(FILE *fp)
+{
+  if (comm->me != 0) return;
+  const double list[6] = {RESTART_MARKER, RESTART_VERSION, static_cast<double>(forced),
+                          static_cast<double>(checks), last_disp, last_stretch};
+  const int size = sizeof(list);
+  fwrite(&size, sizeof(int), 1, fp);
+  fwrite(list, sizeof(double), 6, fp);
+}
+
+void FixNeighborShear::restart(char *buf)
+{
+  const auto list = reinterpret_cast<double *>(buf);
+  if (list[0] != RESTART_MARKER || list[1] != RESTART_VERSION)
+    error->all(FLERR, "Fix {}: restart data of an unknown format ({} {}; this WETAGG writes "
+               "{} {})", style, list[0], list[1], RESTART_MARKER, RESTART_VERSION);
+  forced = static_cast<bigint>(list[2]);
+  checks = static_cast<bigint>(list[3]);
+  last_disp = list[4];
+  last_stretch = list[5];
 }

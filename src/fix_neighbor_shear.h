@@ -30,6 +30,8 @@ class FixNeighborShear : public Fix {
   void post_neighbor() override;
   void post_integrate() override;
   double compute_vector(int) override;
+  void write_restart(FILE *) override;
+  void restart(char *) override;
 
  protected:
   int saved_build_once;        // the user's neigh_modify once setting, restored on unfix

@@ -38,7 +38,7 @@ using namespace LAMMPS_NS;
 using namespace FixConst;
 
 FixRecenterShear::FixRecenterShear(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), boosted(0), shift{0, 0, 0}, last{0, 0, 0}
+    Fix(lmp, narg, arg), boosted(0), shift{0, 0, 0}, last{0, 0, 0}, last_step(-1)
 {
   if (narg != 3)
     error->all(FLERR, "Fix {} takes no arguments after the group, got '{}'", style, arg[3]);
@@ -75,7 +75,10 @@ void FixRecenterShear::init()
 void FixRecenterShear::setup(int)
 {
   centre_frame();
-  recenter();
+  // a run that starts where the last recentring was done (next run, or a restart written
+  // then) finds the group centred: recentring again would only move it by the round-off
+  // of its centre of mass, which an uninterrupted run does not do
+  if (last_step != update->ntimestep) recenter();
 }
 
 void FixRecenterShear::centre_frame()
@@ -128,6 +131,7 @@ void FixRecenterShear::recenter()
     v[i][0] += dvx;
   }
   for (int k = 0; k < 3; ++k) shift[k] += last[k];
+  last_step = update->ntimestep;
 }
 
 void FixRecenterShear::end_of_step()
@@ -141,18 +145,42 @@ double FixRecenterShear::compute_vector(int n)
   return n < 3 ? shift[n] : last[n - 3];
 }
 
+/* ----------------------------------------------------------------------
+   Restart data, format 2 (doubles): RESTART_MARKER, version, boosted, total shift (3),
+   shift of the last step (3), step of the last recentring. Format 1 was {boosted (0 or 1),
+   total shift}: its first value is never the (negative) marker.
+------------------------------------------------------------------------- */
+
+static constexpr double RESTART_MARKER = -6.0e7;
+static constexpr int RESTART_VERSION = 2;
+
 void FixRecenterShear::write_restart(FILE *fp)
 {
   if (comm->me != 0) return;
-  const double list[4] = {static_cast<double>(boosted), shift[0], shift[1], shift[2]};
+  const double list[10] = {RESTART_MARKER, RESTART_VERSION, static_cast<double>(boosted),
+                           shift[0], shift[1], shift[2], last[0], last[1], last[2],
+                           static_cast<double>(last_step)};
   const int size = sizeof(list);
   fwrite(&size, sizeof(int), 1, fp);
-  fwrite(list, sizeof(double), 4, fp);
+  fwrite(list, sizeof(double), 10, fp);
 }
 
 void FixRecenterShear::restart(char *buf)
 {
   const auto list = reinterpret_cast<double *>(buf);
-  boosted = static_cast<int>(list[0]);
-  for (int k = 0; k < 3; ++k) shift[k] = list[1 + k];
+  if (list[0] >= 0.0) {
+    // format 1: the first run recentres at its setup, as it did when the file was written
+    boosted = static_cast<int>(list[0]);
+    for (int k = 0; k < 3; ++k) shift[k] = list[1 + k];
+    return;
+  }
+  if (list[0] != RESTART_MARKER || list[1] != RESTART_VERSION)
+    error->all(FLERR, "Fix {}: restart data of an unknown format ({} {}; this WETAGG reads "
+               "formats 1 and {})", style, list[0], list[1], RESTART_VERSION);
+  boosted = static_cast<int>(list[2]);
+  for (int k = 0; k < 3; ++k) {
+    shift[k] = list[3 + k];
+    last[k] = list[6 + k];
+  }
+  last_step = static_cast<bigint>(list[9]);
 }

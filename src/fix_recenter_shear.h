@@ -33,6 +33,7 @@ class FixRecenterShear : public Fix {
   int boosted;          // velocities moved to the frame at rest at the box centre
   double shift[3];      // total displacement applied
   double last[3];       // displacement of the last step
+  bigint last_step;     // step of the last recentring (-1: none); kept in restart files
 
   void centre_frame();
   void recenter();

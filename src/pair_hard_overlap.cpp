@@ -37,12 +37,13 @@ enum { NCOLL = 0, NFRESH, OVERLAP_SUM, NSWEEPS, NUNCONVERGED, NEXTRA };
 
 PairHardOverlap::PairHardOverlap(LAMMPS *lmp) :
     Pair(lmp), restitution(nullptr), drag_groupbits(0), rule(RULE_CONTACT), max_sweeps(100), tolerance(1e-6), comm_mode(COMM_COUNTS),
-    sweeps_done(0), unconverged_steps(0), cascades(0), activation(1e-9), separation(0.0),
+    sweeps_done(0), unconverged_steps(0), cascades(0), last_solve_step(-1), activation(1e-9), separation(0.0),
     whole_network(true)
 {
   comm_forward = 3;
   single_enable = 0;
   restartinfo = 1;
+  writedata = 1;    // 'Pair Coeffs' (I I e) or with 'write_data ... pair ij' 'PairIJ Coeffs'
   no_virial_fdotr_compute = 1;    // virial is tallied pair by pair from the impulses
   nextra = NEXTRA;    // compute pair: collisions, fresh contacts, overlap sum, sweeps, unconverged
   pvector = new double[nextra];
@@ -256,6 +257,7 @@ double PairHardOverlap::init_one(int i, int j)
 void PairHardOverlap::compute(int eflag, int vflag)
 {
   ev_init(eflag, vflag);
+  if (already_solved()) return;
 
   double **x = atom->x;
   double **v = atom->v;
@@ -378,6 +380,24 @@ void PairHardOverlap::compute(int eflag, int vflag)
   // summed over ranks by compute pair, so only rank 0 reports the (global) counts
   pvector[NSWEEPS] = comm->me == 0 ? sweeps_done : 0.0;
   pvector[NUNCONVERGED] = comm->me == 0 ? static_cast<double>(unconverged_steps) : 0.0;
+  last_solve_step = update->ntimestep;
+}
+
+// The setup pass of a run that starts at the step of the last solve (the next run in the
+// same process, or the first after read_restart of a file written then) has nothing to do:
+// that solve left the configuration as the next drift needs it. Solving again would act
+// on the pairs the tolerance left slightly approaching, which an uninterrupted run meets
+// only after the drift, so a split run would part from the uninterrupted one. The values
+// of compute pair are then those of an empty step (with the count of unconverged steps),
+// as the setup pass has always reported; there is no collisional stress at that instant.
+bool PairHardOverlap::already_solved()
+{
+  if (!update->setupflag || last_solve_step != update->ntimestep) return false;
+  last_step = wetagg::OverlapStats();
+  solver.clear();
+  for (int k = 0; k < nextra; ++k) pvector[k] = 0.0;
+  pvector[NUNCONVERGED] = comm->me == 0 ? static_cast<double>(unconverged_steps) : 0.0;
+  return true;
 }
 
 // One solve: coupling sums (shared with ghosts) set the relaxation; a first Jacobi sweep
@@ -483,8 +503,23 @@ void PairHardOverlap::unpack_forward_comm(int n, int first, double *buf)
   }
 }
 
+/* ----------------------------------------------------------------------
+   Restart data (written by rank 0). Format 2 begins with a negative marker, which a file
+   of format 1 (no marker: it began with setflag[1][1], 0 or 1) cannot hold:
+     int RESTART_MARKER, int version, bigint unconverged_steps, cascades, last_solve_step,
+     then for each I <= J: int setflag, double e if set
+   The settings of pair_style are not stored (give pair_style again to change them).
+------------------------------------------------------------------------- */
+
+static constexpr int RESTART_MARKER = -20210929;
+static constexpr int RESTART_VERSION = 2;
+
 void PairHardOverlap::write_restart(FILE *fp)
 {
+  const int head[2] = {RESTART_MARKER, RESTART_VERSION};
+  fwrite(head, sizeof(int), 2, fp);
+  const bigint counters[3] = {unconverged_steps, cascades, last_solve_step};
+  fwrite(counters, sizeof(bigint), 3, fp);
   for (int i = 1; i <= atom->ntypes; ++i)
     for (int j = i; j <= atom->ntypes; ++j) {
       fwrite(&setflag[i][j], sizeof(int), 1, fp);
@@ -496,15 +531,55 @@ void PairHardOverlap::read_restart(FILE *fp)
 {
   allocate();
   const int me = comm->me;
+  int first = 0, version = 1;
+  if (me == 0) utils::sfread(FLERR, &first, sizeof(int), 1, fp, nullptr, error);
+  MPI_Bcast(&first, 1, MPI_INT, 0, world);
+  if (first == RESTART_MARKER) {
+    if (me == 0) utils::sfread(FLERR, &version, sizeof(int), 1, fp, nullptr, error);
+    MPI_Bcast(&version, 1, MPI_INT, 0, world);
+    if (version != RESTART_VERSION)
+      error->all(FLERR, "Pair style hard/overlap: restart data of format {} (this WETAGG reads "
+                 "formats 1 and {}): the file was written by another WETAGG version", version,
+                 RESTART_VERSION);
+    bigint counters[3] = {0, 0, -1};
+    if (me == 0) utils::sfread(FLERR, counters, sizeof(bigint), 3, fp, nullptr, error);
+    MPI_Bcast(counters, 3, MPI_LMP_BIGINT, 0, world);
+    unconverged_steps = counters[0];
+    cascades = counters[1];
+    last_solve_step = counters[2];
+  } else if (first != 0 && first != 1) {
+    error->all(FLERR, "Pair style hard/overlap: restart data begins with {}, neither a format "
+               "marker nor a setflag: not a hard/overlap restart", first);
+  }
+  // format 1 (no counters): the count of unconverged steps starts from zero, and the
+  // first run's setup solves once more, as it did when the file was written
+  pvector[NUNCONVERGED] = me == 0 ? static_cast<double>(unconverged_steps) : 0.0;
   for (int i = 1; i <= atom->ntypes; ++i)
     for (int j = i; j <= atom->ntypes; ++j) {
-      if (me == 0) utils::sfread(FLERR, &setflag[i][j], sizeof(int), 1, fp, nullptr, error);
-      MPI_Bcast(&setflag[i][j], 1, MPI_INT, 0, world);
+      if (first == RESTART_MARKER || i > 1 || j > 1) {
+        if (me == 0) utils::sfread(FLERR, &setflag[i][j], sizeof(int), 1, fp, nullptr, error);
+        MPI_Bcast(&setflag[i][j], 1, MPI_INT, 0, world);
+      } else {
+        setflag[i][j] = first;    // format 1: the word already read
+      }
       if (!setflag[i][j]) continue;
       if (me == 0) utils::sfread(FLERR, &restitution[i][j], sizeof(double), 1, fp, nullptr, error);
       MPI_Bcast(&restitution[i][j], 1, MPI_DOUBLE, 0, world);
       restitution[j][i] = restitution[i][j];
     }
+}
+
+// Data files: as pair_coeff takes them (I J e); there is no mixing rule, so with several
+// types only 'write_data ... pair ij' keeps the cross coefficients
+void PairHardOverlap::write_data(FILE *fp)
+{
+  for (int i = 1; i <= atom->ntypes; ++i) fmt::print(fp, "{} {:.17g}\n", i, restitution[i][i]);
+}
+
+void PairHardOverlap::write_data_all(FILE *fp)
+{
+  for (int i = 1; i <= atom->ntypes; ++i)
+    for (int j = i; j <= atom->ntypes; ++j) fmt::print(fp, "{} {} {:.17g}\n", i, j, restitution[i][j]);
 }
 
 void *PairHardOverlap::extract(const char *name, int &dim)

@@ -33,6 +33,8 @@ class PairHardOverlap : public Pair {
   double init_one(int, int) override;
   void write_restart(FILE *) override;
   void read_restart(FILE *) override;
+  void write_data(FILE *) override;
+  void write_data_all(FILE *) override;
   void *extract(const char *, int &) override;
   int pack_forward_comm(int, int *, double *, int, int *) override;
   void unpack_forward_comm(int, int, double *) override;
@@ -51,6 +53,7 @@ class PairHardOverlap : public Pair {
   int sweeps_done;                  // in the last step
   bigint unconverged_steps;         // steps that hit max_sweeps
   bigint cascades;                  // rounds of collisions caused by other collisions
+  bigint last_solve_step;           // step of the last solve (-1: none); kept in restart files
   double activation;                // pushed-into-approach threshold, times the fastest approach
   double separation;                // fraction of binder-held overlaps removed per step (0: off)
   bool whole_network;               // e = 0 binder pairs answer a push as one network
@@ -63,6 +66,7 @@ class PairHardOverlap : public Pair {
   wetagg::OverlapStats last_step;
 
   void allocate();
+  bool already_solved();
   bool solve_contacts(int nlocal, int nall, double accept);
   bool first_of(const char *keyword, const char *value, const char *first, const char *second);
   void separate_binder_pairs(int nlocal);
