@@ -77,8 +77,9 @@ extern "C" void lammpsplugin_init(void *lmpptr, void *handle, void *regfunc)
   if (running != WETAGG_PLUGIN_BUILT_FOR) {
     const std::string msg = fmt::format(
         "ERROR: WETAGG plugin was compiled for LAMMPS {} ({}) but this is LAMMPS {}; "
-        "rebuild it against this LAMMPS's source tree (tools/bootstrap.sh or -DLAMMPS_SOURCE_DIR)",
+        "rebuild it against the source tree of this LAMMPS (tools/bootstrap.sh or -DLAMMPS_SOURCE_DIR)",
         LAMMPS_VERSION, WETAGG_PLUGIN_BUILT_FOR, running);
+    // (no quote characters in msg: the 4 Jul 2026 LAMMPS reads one as an unmatched quote)
     lammps_command(lmpptr, fmt::format("print \"{}\"", msg).c_str());
     lammps_command(lmpptr, "quit 1");
     return;
