@@ -38,7 +38,7 @@ enum { NCOLL = 0, NFRESH, OVERLAP_SUM, NSWEEPS, NUNCONVERGED, NEXTRA };
 PairHardOverlap::PairHardOverlap(LAMMPS *lmp) :
     Pair(lmp), restitution(nullptr), drag_groupbits(0), rule(RULE_CONTACT), max_sweeps(100), tolerance(1e-6), comm_mode(COMM_COUNTS),
     sweeps_done(0), unconverged_steps(0), cascades(0), last_solve_step(-1), activation(1e-9), separation(0.0),
-    whole_network(true)
+    whole_network(true), max_overlap(0.5), faults(lmp)
 {
   comm_forward = 3;
   single_enable = 0;
@@ -91,10 +91,10 @@ void PairHardOverlap::settings(int narg, char **arg)
   while (iarg < narg) {
     const bool known = strcmp(arg[iarg], "sweeps") == 0 || strcmp(arg[iarg], "rule") == 0 ||
         strcmp(arg[iarg], "tolerance") == 0 || strcmp(arg[iarg], "separate") == 0 ||
-        strcmp(arg[iarg], "network") == 0;
+        strcmp(arg[iarg], "network") == 0 || strcmp(arg[iarg], "maxoverlap") == 0;
     if (!known)
       error->all(FLERR, "Unknown pair style hard/overlap keyword '{}' (expected rule, sweeps, "
-                 "tolerance, separate or network)", arg[iarg]);
+                 "tolerance, separate, network or maxoverlap)", arg[iarg]);
     if (iarg + 2 > narg)
       error->all(FLERR, "Pair style hard/overlap keyword '{}' needs a value", arg[iarg]);
     if (strcmp(arg[iarg], "sweeps") == 0) {
@@ -113,6 +113,12 @@ void PairHardOverlap::settings(int narg, char **arg)
         error->all(FLERR, "Pair style hard/overlap separate {} must lie in [0,1]", arg[iarg + 1]);
     } else if (strcmp(arg[iarg], "network") == 0) {
       whole_network = first_of(arg[iarg], arg[iarg + 1], "whole", "layers");
+    } else if (strcmp(arg[iarg], "maxoverlap") == 0) {
+      const bool never = strcmp(arg[iarg + 1], "none") == 0;
+      max_overlap = never ? 0.0 : utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (!never && !(max_overlap > 0.0 && max_overlap <= 1.0))
+        error->all(FLERR, "Pair style hard/overlap maxoverlap {} must lie in (0,1] or be 'none'",
+                   arg[iarg + 1]);
     }
     iarg += 2;
   }
@@ -200,6 +206,7 @@ void PairHardOverlap::coeff_from_file(int narg, char **arg)
 void PairHardOverlap::init_style()
 {
   wetagg::keep_output_line_buffered(lmp);    // a log opened since the load too
+  faults.start_run();
   if (!atom->radius_flag || !atom->rmass_flag)
     error->all(FLERR, "Pair style hard/overlap requires per-atom diameter and mass "
                "(atom_style sphere); atom style {} has none", atom->atom_style);
@@ -270,6 +277,8 @@ void PairHardOverlap::compute(int eflag, int vflag)
 
   last_step = wetagg::OverlapStats();
   solver.clear();
+  faults.begin_step();
+  faults.check_atoms("hard/overlap");
 
   const int inum = list->inum;
   const int *ilist = list->ilist;
@@ -289,6 +298,7 @@ void PairHardOverlap::compute(int eflag, int vflag)
       if (c.rsq >= c.contact * c.contact || c.rsq == 0.0) continue;
       for (int k = 0; k < 3; ++k) c.dv[k] = v[i][k] - v[j][k];
       const double r = sqrt(c.rsq);
+      faults.note_overlap((c.contact - r) / c.contact, atom->tag[i], atom->tag[j]);
       const wetagg::ContactTiming timing = wetagg::contact_timing(c, dt);
       // rule contact: a fresh collision acts with the normal and centre distance of the
       // moment of contact; rule overlap (Hopkins & Louge as published): at the overlap
@@ -343,7 +353,14 @@ void PairHardOverlap::compute(int eflag, int vflag)
     solver.begin_phase();
     ++cascades;
   }
-  if (!converged) ++unconverged_steps;
+  if (!converged) {
+    ++unconverged_steps;
+    double miss = 0.0;
+    const int k = solver.worst_contact(v, dv.data(), miss);
+    if (k >= 0)
+      faults.note_unconverged(miss, atom->tag[solver.contacts()[k].i], atom->tag[solver.contacts()[k].j]);
+  }
+  faults.end_step("hard/overlap", max_overlap, converged, fastest, sweeps_done);
 
   for (int i = 0; i < nlocal; ++i)
     for (int k = 0; k < 3; ++k) v[i][k] += dv[3 * i + k];

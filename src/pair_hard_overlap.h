@@ -14,6 +14,7 @@ PairStyle(hard/overlap,PairHardOverlap);
 
 #include "core/contact_solver.h"
 #include "core/overlap_stats.h"
+#include "fault_watch.h"
 #include "pair.h"
 
 #include <string>
@@ -57,6 +58,8 @@ class PairHardOverlap : public Pair {
   double activation;                // pushed-into-approach threshold, times the fastest approach
   double separation;                // fraction of binder-held overlaps removed per step (0: off)
   bool whole_network;               // e = 0 binder pairs answer a push as one network
+  double max_overlap;               // overlap (of the contact distance) that warns (0: never)
+  FaultWatch faults;                // non-finite or lost atoms, deep overlaps, unconverged steps
   wetagg::ContactSolver solver;
   std::vector<double> dv;           // velocity increments in a step, 3 per owned+ghost atom
   std::vector<double> dvy;          // increments of the extrapolated impulses (solver)

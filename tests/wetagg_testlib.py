@@ -49,6 +49,8 @@ def thermo(output):
     """All thermo rows of all runs as a list of dicts (keys from the header line)."""
     rows, header = [], None
     for line in output.splitlines():
+        if line.startswith("WARNING"):
+            continue    # LAMMPS prints warnings between the rows of a run
         words = line.split()
         if words and words[0] == "Step":
             header = words

@@ -176,6 +176,20 @@ double ContactSolver::residual(const double *const *v, const double *dv) const
   return worst;
 }
 
+int ContactSolver::worst_contact(const double *const *v, const double *dv, double &violation) const
+{
+  int worst = -1;
+  violation = 0.0;
+  for (int k : coupled_) {
+    const double miss = this->violation(contacts_[k], normal_velocity(contacts_[k], v, dv));
+    if (miss > violation) {
+      violation = miss;
+      worst = k;
+    }
+  }
+  return worst;
+}
+
 void ContactSolver::apgd_begin(const double *dvx, double *dvy, int nall)
 {
   yimp_.resize(coupled_.size());

@@ -104,6 +104,9 @@ class ContactSolver {
   // speed, a persistent contact that barely approaches would never count as converged.
   double residual(const double *const *v, const double *dv) const;
   double largest_approach() const;
+  // The coupled pair that misses its target most (an index into contacts(), -1 if none),
+  // with its miss in 'violation': which atoms to name when a solve does not converge.
+  int worst_contact(const double *const *v, const double *dv, double &violation) const;
 
   // Accelerated projected gradient (Nesterov, with adaptive restart) on the coupled pairs,
   // which converges in far fewer passes than Jacobi sweeps when clusters are large (a

@@ -1,0 +1,65 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   WETAGG: numerical faults of a hard-particle step, reported by atom and step.
+
+   pair hard/overlap calls it every step. Non-finite positions or velocities and lost
+   atoms are errors (what follows them is garbage); a pair overlapping beyond a set
+   fraction of its contact distance, and a step whose contact solve ran out of sweeps, are
+   warnings (the run may recover, and the counts stay in compute pair's outputs). Each
+   warning names the atoms and the step; after WARN_LIMIT warnings of a kind in one run the
+   rest are suppressed (unconverged steps stay counted in compute pair's outputs).
+------------------------------------------------------------------------- */
+
+#ifndef WETAGG_FAULT_WATCH_H
+#define WETAGG_FAULT_WATCH_H
+
+#include "lmptype.h"
+#include "pointers.h"
+
+namespace LAMMPS_NS {
+
+class FaultWatch : protected Pointers {
+ public:
+  static constexpr int WARN_LIMIT = 10;
+  explicit FaultWatch(LAMMPS *lmp) : Pointers(lmp) {}
+
+  void start_run();    // warning counts start again
+  // Errors (on every rank) if an owned atom has a non-finite position or velocity, or if
+  // atoms were lost while LAMMPS is told to care (thermo_modify lost error or warn).
+  void check_atoms(const char *style);
+
+  // During the step: the deepest overlap of any pair seen here (a fraction of its contact
+  // distance) and, for an unconverged solve, the worst pair's violation.
+  void begin_step()
+  {
+    deepest = -1.0;
+    worst = -1.0;
+  }
+  void note_overlap(double fraction, tagint a, tagint b)
+  {
+    if (fraction > deepest) {
+      deepest = fraction;
+      deep_pair[0] = a;
+      deep_pair[1] = b;
+    }
+  }
+  void note_unconverged(double violation, tagint a, tagint b)
+  {
+    worst = violation;
+    worst_pair[0] = a;
+    worst_pair[1] = b;
+  }
+  // Collective: warns (rank 0) about an overlap beyond max_overlap and an unconverged solve
+  // (reference: the step's fastest approach speed, for the relative size of the miss).
+  void end_step(const char *style, double max_overlap, bool converged, double fastest, int sweeps);
+
+ private:
+  // the rank with the largest value shares it with its two atom IDs
+  void largest(double mine, const tagint *pair, double &value, tagint *ids) const;
+  double deepest = -1.0, worst = -1.0;
+  tagint deep_pair[2] = {0, 0}, worst_pair[2] = {0, 0};
+  int overlap_warnings = 0, solve_warnings = 0;
+};
+
+}    // namespace LAMMPS_NS
+
+#endif

@@ -1,0 +1,111 @@
+"""Numerical faults are reported by atom and step, never passed on as silent garbage:
+a non-finite position or velocity and lost atoms stop the run with an ERROR naming the
+atoms; a pair overlapping beyond 'maxoverlap' and a contact solve that runs out of sweeps
+give WARNINGs naming the atoms and the step (at most 10 of a kind per run). 1 and 2 ranks."""
+import os
+import re
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+from wetagg_testlib import PREAMBLE, Checks, gas_deck, run_lmp  # noqa: E402
+
+c = Checks()
+
+
+def run(deck, nprocs=1):
+    rc, out, _ = run_lmp(deck, nprocs=nprocs, timeout=300)
+    crashed = any(s in out for s in ("Segmentation", "signal", "core dumped", "terminate called"))
+    return rc, out, crashed
+
+
+def box_deck(atoms, style="", run_="run 10", boundary="p p p", extra=""):
+    """A 10 x 10 box with the given 'create_atoms single' lines and velocities."""
+    return f"""{PREAMBLE}
+units lj
+dimension 2
+atom_style sphere
+boundary {boundary}
+comm_modify vel yes
+region box block 0 10 0 10 -0.5 0.5
+create_box 1 box
+{atoms}
+set type 1 diameter 1.0
+set type 1 mass 1.0
+pair_style hard/overlap {style}
+pair_coeff * * 0.5
+neighbor 0.3 bin
+neigh_modify delay 0 every 1 check yes
+fix move all nve
+fix 2d all enforce2d
+timestep 0.01
+{extra}
+{run_}
+"""
+
+
+# 1. a non-finite velocity (infinite, from a variable) stops the run at once, naming the atom
+for np_ in (1, 2):
+    deck = gas_deck(nx=12, ny=12, run="variable huge atom 1e308*10\nset atom 7 vx v_huge\nrun 10")
+    rc, out, crashed = run(deck, np_)
+    ok = rc != 0 and not crashed and re.search(r"ERROR.*atom 7 has position .* and velocity \(inf", out) \
+        and "on step 0" in out
+    if not ok:
+        print(out[-2000:])
+    c.check(bool(ok), f"infinite velocity of atom 7 ({np_} rank(s)): ERROR naming atom 7 and step 0 (exit {rc})")
+
+# 2. a pair overlapping by 70 % of its contact distance: a warning naming both atoms
+two = "create_atoms 1 single 4.0 5.0 0.0\ncreate_atoms 1 single 4.3 5.0 0.0\n" \
+      "group a id 1\ngroup b id 2\nvelocity a set 0.1 0.0 0.0\nvelocity b set -0.1 0.0 0.0"
+rc, out, crashed = run(box_deck(two))
+warns = re.findall(r"WARNING: Pair style hard/overlap: atoms (\d+) and (\d+) overlap by ([0-9.]+) of their "
+                   r"contact distance on step (\d+) \(maxoverlap 0.5\)", out)
+c.check(rc == 0 and not crashed and warns and set(warns[0][:2]) == {"1", "2"} and
+        abs(float(warns[0][2]) - 0.7) < 1e-3 and warns[0][3] == "0",
+        f"70 % overlap: warning for atoms 1 and 2 on step 0 ({warns[:1]})")
+rc, out, _ = run(box_deck(two, style="maxoverlap 0.8"))
+c.check(rc == 0 and "of their contact distance" not in out, "maxoverlap 0.8: no warning for the 70 % overlap")
+rc, out, _ = run(box_deck(two, style="maxoverlap none"))
+c.check(rc == 0 and "of their contact distance" not in out, "maxoverlap none: no warning")
+
+# 3. a dense cluster with a budget of 2 sweeps: warnings name the step, the sweeps and a pair,
+# at most 10 of them, and the count of unconverged steps keeps going in compute pair
+for np_ in (1, 2):
+    deck = gas_deck(nx=16, ny=16, spacing=1.0, e="0.9", run="""pair_style hard/overlap sweeps 2
+pair_coeff * * 0.9
+compute coll all pair hard/overlap
+thermo_style custom step c_coll[5]
+thermo_modify norm no
+run 40""")
+    rc, out, crashed = run(deck, np_)
+    w = re.findall(r"WARNING: Pair style hard/overlap: contact solve not converged on step (\d+) after 2 "
+                   r"sweeps: atoms (\d+) and (\d+) miss their target by ([0-9.eE+-]+)", out)
+    steps = [row for row in out.splitlines() if re.match(r"\s+40\s", row)]
+    unconverged = float(steps[-1].split()[1]) if steps else -1
+    c.check(rc == 0 and not crashed and 1 <= len(w) <= 10 and "further such warnings" in out and
+            unconverged > 10,
+            f"sweeps 2 on a touching lattice ({np_} rank(s)): {len(w)} warnings naming pairs "
+            f"(first: step {w[0][0] if w else '?'}, atoms {w[0][1] if w else '?'} and "
+            f"{w[0][2] if w else '?'}), {unconverged:.0f} unconverged steps counted")
+
+# 4. an atom that leaves through a fixed boundary: the error names it and the step
+fast = "create_atoms 1 single 2.0 2.0 0.0\ncreate_atoms 1 single 5.0 5.0 0.0\n" \
+       "create_atoms 1 single 9.7 7.0 0.0\ngroup fast id 3\nvelocity fast set 10.0 0.0 0.0"
+for np_ in (1, 2):
+    rc, out, crashed = run(box_deck(fast, boundary="f p p"), np_)
+    ok = rc != 0 and not crashed and re.search(r"ERROR.*1 of 3 atoms lost on step (\d+) \(first IDs missing: 3\)", out)
+    if not ok:
+        print(out[-2000:])
+    c.check(bool(ok), f"atom 3 leaves through a fixed wall ({np_} rank(s)): ERROR naming atom 3 and the step")
+rc, out, crashed = run(box_deck(fast, boundary="f p p", extra="thermo_modify lost warn"))
+c.check(rc == 0 and re.search(r"WARNING.*1 of 3 atoms lost on step \d+ \(first IDs missing: 3\)", out) and
+        out.count("atoms lost on step") == 1,
+        "thermo_modify lost warn: one warning naming atom 3, the run goes on")
+rc, out, crashed = run(box_deck(fast, boundary="f p p", extra="thermo_modify lost ignore"))
+c.check(rc == 0 and "atoms lost" not in out, "thermo_modify lost ignore: nothing said, as LAMMPS itself")
+
+# 5. bad values of the keyword
+for bad in ("1.5", "0", "-0.1", "deep"):
+    rc, out, crashed = run(box_deck(two, style=f"maxoverlap {bad}"))
+    c.check(rc != 0 and not crashed and "ERROR" in out and bad in out,
+            f"maxoverlap {bad}: ERROR naming the value (exit {rc})")
+c.finish()
