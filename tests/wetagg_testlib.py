@@ -133,7 +133,8 @@ def gas_deck(nx=20, ny=20, spacing=1.25, dim=2, newton="on", deform=True, temp=1
     shear = f"velocity all ramp vx 0.0 {ny*spacing} y 0.0 {ny*spacing} sum yes units box\n" \
             "fix shear all deform 1 xy erate 1.0 remap v flip yes" if deform else ""
     if data:
-        build = f"read_data {data}"
+        # a data file written with hard/overlap holds its Pair Coeffs: the style comes first
+        build = f"pair_style hard/overlap\nread_data {data}"
         velocity = "fix shear all deform 1 xy erate 1.0 remap v flip yes" if deform else ""
     else:
         build = f"""{region}
