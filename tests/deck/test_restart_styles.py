@@ -221,6 +221,8 @@ def dump_cmd(deck, steps):
 
 
 def rows_from(out, first):
+    # WARNING lines (e.g. unconverged solves) may fall between thermo rows
+    out = "\n".join(l for l in out.splitlines() if not l.startswith("WARNING"))
     return {int(r["Step"]): r for r in thermo(out) if r["Step"] >= first}
 
 
