@@ -92,7 +92,7 @@ void FaultWatch::check_atoms(const char *style)
   error->all(FLERR, what);
 }
 
-void FaultWatch::largest(double mine, const tagint *pair, double &value, tagint *ids) const
+void FaultWatch::largest(double mine, const tagint *pair, double &value, tagint *ids, double *at) const
 {
   struct {
     double value;
@@ -104,6 +104,7 @@ void FaultWatch::largest(double mine, const tagint *pair, double &value, tagint 
   MPI_Bcast(both, 2, MPI_LMP_TAGINT, out.rank, world);
   ids[0] = both[0];
   ids[1] = both[1];
+  if (at) MPI_Bcast(at, 3, MPI_DOUBLE, out.rank, world);
 }
 
 void FaultWatch::end_step(const char *style, double max_overlap, bool converged, double fastest,
@@ -115,12 +116,13 @@ void FaultWatch::end_step(const char *style, double max_overlap, bool converged,
   double value;
   if (max_overlap > 0.0 && all[0] > max_overlap) {
     if (overlap_warnings < WARN_LIMIT) {
-      largest(deepest, deep_pair, value, ids);
+      double at[3] = {deep_at[0], deep_at[1], deep_at[2]};
+      largest(deepest, deep_pair, value, ids, at);
       ++overlap_warnings;    // on every rank: all of them take part in largest()
       if (comm->me == 0)
         error->warning(FLERR, "Pair style {}: atoms {} and {} overlap by {:.4g} of their contact "
-                       "distance on step {} (maxoverlap {}){}", style, ids[0], ids[1], value,
-                       update->ntimestep, max_overlap,
+                       "distance at ({:.6g}, {:.6g}, {:.6g}) on step {} (maxoverlap {}){}", style, ids[0],
+                       ids[1], value, at[0], at[1], at[2], update->ntimestep, max_overlap,
                        overlap_warnings == WARN_LIMIT ? "; further such warnings of this run "
                        "are suppressed" : "");
     }

@@ -34,12 +34,13 @@ class FaultWatch : protected Pointers {
     deepest = -1.0;
     worst = -1.0;
   }
-  void note_overlap(double fraction, tagint a, tagint b)
+  void note_overlap(double fraction, tagint a, tagint b, const double *where)
   {
     if (fraction > deepest) {
       deepest = fraction;
       deep_pair[0] = a;
       deep_pair[1] = b;
+      for (int k = 0; k < 3; ++k) deep_at[k] = where[k];
     }
   }
   void note_unconverged(double violation, tagint a, tagint b)
@@ -54,9 +55,11 @@ class FaultWatch : protected Pointers {
 
  private:
   // the rank with the largest value shares it with its two atom IDs
-  void largest(double mine, const tagint *pair, double &value, tagint *ids) const;
+  // (and, if 'at' is given, a position: 3 values)
+  void largest(double mine, const tagint *pair, double &value, tagint *ids, double *at = nullptr) const;
   double deepest = -1.0, worst = -1.0;
   tagint deep_pair[2] = {0, 0}, worst_pair[2] = {0, 0};
+  double deep_at[3] = {0.0, 0.0, 0.0};
   int overlap_warnings = 0, solve_warnings = 0;
 };
 

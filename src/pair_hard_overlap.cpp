@@ -298,7 +298,7 @@ void PairHardOverlap::compute(int eflag, int vflag)
       if (c.rsq >= c.contact * c.contact || c.rsq == 0.0) continue;
       for (int k = 0; k < 3; ++k) c.dv[k] = v[i][k] - v[j][k];
       const double r = sqrt(c.rsq);
-      faults.note_overlap((c.contact - r) / c.contact, atom->tag[i], atom->tag[j]);
+      faults.note_overlap((c.contact - r) / c.contact, atom->tag[i], atom->tag[j], x[i]);
       const wetagg::ContactTiming timing = wetagg::contact_timing(c, dt);
       // rule contact: a fresh collision acts with the normal and centre distance of the
       // moment of contact; rule overlap (Hopkins & Louge as published): at the overlap

@@ -8,7 +8,7 @@ particle-steps per second over a timed run after a short warm-up, the memory per
 strong scaling (same N on 1 and 2 ranks) and weak scaling (N per rank fixed), and LAMMPS's
 own breakdown of where the time goes.
 
-  python3 examples/bench/bench_scale.py [--largest 1000000] [--write-doc doc/performance.md]
+  python3 examples/bench/bench_scale.py [--largest 1000000] [--repeats 3] [--write-doc doc/performance.md]
 """
 import argparse
 import math
@@ -27,8 +27,8 @@ MPIRUN = os.environ.get("WETAGG_MPIRUN", "mpirun")
 TIME = "/usr/bin/time"
 
 
-def deck(dim, n, agglomerate, steps):
-    """A deck for about n particles; 'steps' timed after 10 warm-up steps."""
+def deck(dim, n, agglomerate, steps, warm):
+    """A deck for about n particles; 'steps' timed after 'warm' warm-up steps."""
     if dim == 2:
         a = math.sqrt(math.pi / (4 * 0.65))             # square lattice spacing, nu 0.65
         side = round(math.sqrt(n)) * a
@@ -87,7 +87,7 @@ fix shear all deform 1 xy erate 1.0 remap v flip yes
 {two_d}
 timestep 0.02
 thermo 1000
-run 10
+run {warm}
 run {steps}
 print "SCALE atoms $(atoms)"
 """
@@ -96,7 +96,7 @@ print "SCALE atoms $(atoms)"
 def run_case(dim, n, agglomerate, ranks, steps, wd):
     path = os.path.join(wd, f"in.scale-{dim}d-{n}-{int(agglomerate)}")
     with open(path, "w") as fh:
-        fh.write(deck(dim, n, agglomerate, steps))
+        fh.write(deck(dim, n, agglomerate, steps, 10 if n <= 100000 else 3))
     args = [TIME, "-v", LMP, "-in", path, "-log", "none"]
     if ranks > 1:
         args = [MPIRUN, "-np", str(ranks), "--oversubscribe"] + args
@@ -131,6 +131,7 @@ def empty_rss(wd):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--largest", type=int, default=1000000)
+    ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--write-doc", default=None)
     args = ap.parse_args()
     wd = tempfile.mkdtemp(prefix="wetagg-scale-")
@@ -143,22 +144,32 @@ def main():
     results = {}
     for dim, n, agg in cases + weak_cases:
         for ranks in ((2,) if (dim, n, agg) in weak_cases else (1, 2)):
-            steps = max(5, min(200, int(2e7 / n)))
-            r = run_case(dim, n, agg, ranks, steps, wd)
+            # the agglomerate's network solve grows faster than N (its iterations grow with
+            # its size): fewer steps there
+            # (by the size class, so the weak-scaling pair runs the same steps)
+            size_class = 10 ** math.floor(math.log10(n))
+            steps = max(5, min(200, int((2e6 if agg else 2e7) / size_class)))
+            # the median of 'repeats' runs where one run is short, one run otherwise
+            runs = [run_case(dim, n, agg, ranks, steps, wd)]
+            while len(runs) < args.repeats and runs[0]["wall"] < 30.0:
+                runs.append(run_case(dim, n, agg, ranks, steps, wd))
+            runs.sort(key=lambda x: x["rate"])
+            r = runs[len(runs) // 2]
+            r["repeats"] = len(runs)
             results[(dim, n, agg, ranks)] = r
             print(f"{dim}D N={r['atoms']} agglomerate={agg} ranks={ranks}: {r['rate']:.3g} particle-steps/s, "
                   f"{r['steps']} steps in {r['loop']:.2f} s, RSS {r['rss_kb'] / 1024:.0f} MB", flush=True)
     lines = [f"Empty LAMMPS with the plugin: {base / 1024:.0f} MB resident per rank.", "",
-             "| case | particles | ranks | particle-steps per second | memory per particle (bytes) | "
+             "| case | particles | ranks | runs | particle-steps per second (median) | memory per particle (bytes) | "
              "Pair % | Neigh % | Comm % | Modify % | 2 ranks vs 1 (efficiency) |",
-             "|---|---|---|---|---|---|---|---|---|---|"]
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
     for (dim, n, agg, ranks), r in sorted(results.items()):
         one = results.get((dim, n, agg, 1))
         # speed-up and efficiency of the same N on 2 ranks against 1
         strong = f"{r['rate'] / one['rate']:.2f} x ({r['rate'] / (2 * one['rate']):.0%})" if ranks == 2 and one else ""
         mem = (r["rss_kb"] - ranks * base) * 1024 / r["atoms"]
         p = r["parts"]
-        lines.append(f"| {dim}D {'with agglomerate' if agg else 'granular'} | {r['atoms']} | {ranks} | "
+        lines.append(f"| {dim}D {'with agglomerate' if agg else 'granular'} | {r['atoms']} | {ranks} | {r['repeats']} | "
                      f"{r['rate']:.3g} | {mem:.0f} | {p.get('Pair', 0):.0f} | {p.get('Neigh', 0):.0f} | "
                      f"{p.get('Comm', 0):.0f} | {p.get('Modify', 0):.0f} | {strong} |")
     weak = []

@@ -58,7 +58,7 @@ two = "create_atoms 1 single 4.0 5.0 0.0\ncreate_atoms 1 single 4.3 5.0 0.0\n" \
       "group a id 1\ngroup b id 2\nvelocity a set 0.1 0.0 0.0\nvelocity b set -0.1 0.0 0.0"
 rc, out, crashed = run(box_deck(two))
 warns = re.findall(r"WARNING: Pair style hard/overlap: atoms (\d+) and (\d+) overlap by ([0-9.]+) of their "
-                   r"contact distance on step (\d+) \(maxoverlap 0.5\)", out)
+                   r"contact distance at \([0-9.e+-]+, [0-9.e+-]+, [0-9.e+-]+\) on step (\d+) \(maxoverlap 0.5\)", out)
 c.check(rc == 0 and not crashed and warns and set(warns[0][:2]) == {"1", "2"} and
         abs(float(warns[0][2]) - 0.7) < 1e-3 and warns[0][3] == "0",
         f"70 % overlap: warning for atoms 1 and 2 on step 0 ({warns[:1]})")
