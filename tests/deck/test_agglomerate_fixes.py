@@ -248,7 +248,7 @@ c.check(d < 1e-8 and abs(r1["f_drag[2]"]) > 0.05 and abs(r1["f_drag[2]"] - r2["f
 with open(os.path.join(SOURCE, "examples", "agglomerate-3d", "in.agglomerate-3d")) as fh:
     deck3 = fh.read()
 out3, _ = run_ok(deck3, variables={"strain": 2})
-m = re.search(r"WETAGG done time \S+ E (\S+) aspect \S+ rotations (\S+) com (\S+) (\S+) (\S+)", out3)
+m = re.search(r"WETAGG done time \S+ E (\S+) orientation \S+ aspect \S+ rotations (\S+) com (\S+) (\S+) (\S+)", out3)
 E3, rot3 = float(m.group(1)), float(m.group(2))
 off = max(abs(float(m.group(k)) - 8.0) for k in (3, 4, 5))
 c.check(abs(E3 - 1.0) < 0.05 and rot3 < 0.0 and off < 1e-6,
