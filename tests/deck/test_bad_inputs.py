@@ -463,6 +463,19 @@ def control(name, deck):
 
 
 # ------------------------------------------------------------------------------------------
+def aborted_in_open_mpi(out):
+    """Under the sanitizers (tools/run_sanitized.sh preloads ASan into lmp, and so into Open
+    MPI too) an error found on one of several ranks ends in MPI_Abort, whose own runtime
+    threads then trip ASan (a heap-use-after-free in orte/pmix) and raise SIGABRT. That is
+    Open MPI's, not the package's: accepted only if every sanitizer report lies outside
+    the plugin and the run went through MPI_Abort."""
+    if "libasan" not in os.environ.get("LD_PRELOAD", "") or "MPI_Abort" not in out:
+        return False
+    reports = out.split("ERROR: AddressSanitizer")[1:]
+    return all("wetaggplugin" not in r.split("SUMMARY: AddressSanitizer")[0] for r in reports) \
+        and "runtime error" not in out
+
+
 def judge(name, deck, needles, nprocs=1, variables=None):
     try:
         rc, out, _ = run_lmp(deck, variables=variables, nprocs=nprocs, timeout=TIMEOUT)
@@ -471,6 +484,8 @@ def judge(name, deck, needles, nprocs=1, variables=None):
         return
     errors = [l for l in out.splitlines() if l.startswith("ERROR")]
     crash = [s for s in CRASH if s in out]
+    if crash and nprocs > 1 and aborted_in_open_mpi(out):
+        crash = []
     missing = [n for n in needles if not any(n in l for l in errors)]
     ok = rc > 0 and len(errors) == 1 and not crash and not missing
     if not ok:
