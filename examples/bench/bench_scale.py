@@ -110,7 +110,9 @@ def run_case(dim, n, agglomerate, ranks, steps, wd):
     loops = re.findall(r"^Loop time of (\S+) on \d+ procs for (\d+) steps", out, re.M)
     loop, nsteps = float(loops[-1][0]), int(loops[-1][1])
     atoms = int(re.search(r"^SCALE atoms (\d+)", out, re.M).group(1))
-    rss_kb = sum(int(x) for x in re.findall(r"Maximum resident set size \(kbytes\): (\d+)", out))
+    # one report per rank; if the ranks' reports interleave and one is lost, say so
+    rss = re.findall(r"Maximum resident set size \(kbytes\): (\d+)", out)
+    rss_kb = sum(int(x) for x in rss) if len(rss) == ranks else None
     # the last run's breakdown: Section | min | avg | max | %varavg | %total
     tail = out[out.rfind("MPI task timing breakdown"):]
     parts = {m.group(1): float(m.group(2)) for m in
@@ -158,7 +160,7 @@ def main():
             r["repeats"] = len(runs)
             results[(dim, n, agg, ranks)] = r
             print(f"{dim}D N={r['atoms']} agglomerate={agg} ranks={ranks}: {r['rate']:.3g} particle-steps/s, "
-                  f"{r['steps']} steps in {r['loop']:.2f} s, RSS {r['rss_kb'] / 1024:.0f} MB", flush=True)
+                  f"{r['steps']} steps in {r['loop']:.2f} s, RSS {(r['rss_kb'] or 0) / 1024:.0f} MB", flush=True)
     lines = [f"Empty LAMMPS with the plugin: {base / 1024:.0f} MB resident per rank.", "",
              "| case | particles | ranks | runs | particle-steps per second (median) | memory per particle (bytes) | "
              "Pair % | Neigh % | Comm % | Modify % | 2 ranks vs 1 (efficiency) |",
@@ -167,10 +169,10 @@ def main():
         one = results.get((dim, n, agg, 1))
         # speed-up and efficiency of the same N on 2 ranks against 1
         strong = f"{r['rate'] / one['rate']:.2f} x ({r['rate'] / (2 * one['rate']):.0%})" if ranks == 2 and one else ""
-        mem = (r["rss_kb"] - ranks * base) * 1024 / r["atoms"]
+        mem = f"{(r['rss_kb'] - ranks * base) * 1024 / r['atoms']:.0f}" if r["rss_kb"] else "n/a"
         p = r["parts"]
         lines.append(f"| {dim}D {'with agglomerate' if agg else 'granular'} | {r['atoms']} | {ranks} | {r['repeats']} | "
-                     f"{r['rate']:.3g} | {mem:.0f} | {p.get('Pair', 0):.0f} | {p.get('Neigh', 0):.0f} | "
+                     f"{r['rate']:.3g} | {mem} | {p.get('Pair', 0):.0f} | {p.get('Neigh', 0):.0f} | "
                      f"{p.get('Comm', 0):.0f} | {p.get('Modify', 0):.0f} | {strong} |")
     weak = []
     for agg in (False, True):
