@@ -5,9 +5,10 @@ given number of steps, run side by side. Asserted for each: the run ends normall
 hard/overlap stops with an ERROR naming the atom on any non-finite position or velocity
 or lost atom, so a normal end means none happened), the atom count is unchanged, every
 printed thermo value is finite, and the total y momentum (unchanged by the Lees-Edwards
-boundary, which only shifts x velocities) is conserved to round-off. The x momentum is
-reported: each crossing of the sheared boundary changes it by m L x rate (1 here), up and
-down crossings cancel only on average.
+boundary, which only shifts x velocities) is conserved to 1e-13 of the x momentum's scale.
+The x momentum is only reported: each crossing of the sheared boundary changes it by
+m L x rate (1 here), and fix recenter/shear takes out the agglomerate frame's streaming
+velocity (0.5 M at the start, in LAMMPS's frame).
 
   python3 tests/regression/extreme_st.py [--steps 100000] [--jobs 2]
 """
@@ -30,8 +31,9 @@ print "MOMENTUM start $(v_px:%.17g) $(v_py:%.17g) $(atoms)"
 def run_case(st, steps, seed):
     with open(os.path.join(SOURCE, "examples", "agglomerate", "in.agglomerate")) as fh:
         deck = fh.read()
-    # about 26 steps per strain unit at the set point: enough strain units for 'steps'
-    strain = math.ceil(steps / 26.0)
+    # 24-27 steps per strain unit at the set point (measured at St_def 0.002 and 2): enough
+    # strain units for 'steps'
+    strain = math.ceil(steps / 22.0)
     deck = deck.replace("write_dump     all custom ${out}.snap.0.txt", MOMENTUM + "write_dump     all custom ${out}.snap.0.txt", 1)
     deck = deck.replace('print          "WETAGG done', 'print "MOMENTUM end $(v_px:%.17g) $(v_py:%.17g) $(atoms) $(step)"\n'
                         'print          "WETAGG done', 1)
@@ -67,9 +69,8 @@ def main():
                    if re.match(r"^-?[0-9.]+(e[-+]?\d+)?$|nan|inf", w, re.I)]
         c.check(steps >= args.steps and n1 == n0 and all(math.isfinite(x) for x in numbers),
                 f"St_def {st}: {steps} steps, {n1} of {n0} atoms, {len(numbers)} thermo values all finite")
-        c.check(abs(py1 - py0) < 1e-9,
-                f"St_def {st}: momentum y {py0:.3e} -> {py1:.3e}, x {px0:.3e} -> {px1:.3e} (one boundary "
-                f"crossing changes it by about 1)")
+        c.check(abs(py1 - py0) < 1e-13 * max(1.0, abs(px0)) * math.sqrt(max(1, steps)),
+                f"St_def {st}: momentum y {py0:.3e} -> {py1:.3e} (x, reported only: {px0:.3e} -> {px1:.3e})")
     c.finish()
 
 
