@@ -464,16 +464,19 @@ def control(name, deck):
 
 # ------------------------------------------------------------------------------------------
 def aborted_in_open_mpi(out):
-    """Under the sanitizers (tools/run_sanitized.sh preloads ASan into lmp, and so into Open
-    MPI too) an error found on one of several ranks ends in MPI_Abort, whose own runtime
-    threads then trip ASan (a heap-use-after-free in orte/pmix) and raise SIGABRT. That is
-    Open MPI's, not the package's: accepted only if every sanitizer report lies outside
-    the plugin and the run went through MPI_Abort."""
-    if "libasan" not in os.environ.get("LD_PRELOAD", "") or "MPI_Abort" not in out:
+    """Under the sanitizers (tools/run_sanitized.sh preloads ASan into lmp, and with the
+    environment into mpiexec too) an error found on one of several ranks ends in MPI_Abort,
+    during which Open MPI's own runtime (orte/pmix, in mpiexec or in a rank) trips ASan with a
+    heap-use-after-free, and the job is then killed with SIGABRT. That is Open MPI's, not the
+    package's: accepted only if every sanitizer report is in Open MPI's libraries and none
+    in the plugin, and there is no UBSan finding."""
+    if "libasan" not in os.environ.get("LD_PRELOAD", "") or "runtime error" in out:
         return False
-    reports = out.split("ERROR: AddressSanitizer")[1:]
-    return all("wetaggplugin" not in r.split("SUMMARY: AddressSanitizer")[0] for r in reports) \
-        and "runtime error" not in out
+    reports = [r.split("SUMMARY: AddressSanitizer")[0] for r in out.split("ERROR: AddressSanitizer")[1:]]
+    in_open_mpi = all(("libopen-rte" in r or "libpmix" in r or "openmpi" in r) and "wetaggplugin" not in r
+                      for r in reports)
+    aborted = "MPI_Abort" in out or "Forwarding signal" in out or "Signal: Aborted" in out or bool(reports)
+    return in_open_mpi and aborted
 
 
 def judge(name, deck, needles, nprocs=1, variables=None):
@@ -484,10 +487,13 @@ def judge(name, deck, needles, nprocs=1, variables=None):
         return
     errors = [l for l in out.splitlines() if l.startswith("ERROR")]
     crash = [s for s in CRASH if s in out]
-    if crash and nprocs > 1 and aborted_in_open_mpi(out):
-        crash = []
+    # the sanitizers' MPI_Abort path (see aborted_in_open_mpi): crash text and SIGABRT are
+    # Open MPI's; the ERROR line is still required
+    open_mpi_abort = nprocs > 1 and (crash or rc < 0) and aborted_in_open_mpi(out)
+    if open_mpi_abort:    # only the words of that path are forgiven, not a segfault or terminate
+        crash = [w for w in crash if w not in ("signal", "Aborted", "AddressSanitizer", "core dumped")]
     missing = [n for n in needles if not any(n in l for l in errors)]
-    ok = rc > 0 and len(errors) == 1 and not crash and not missing
+    ok = (rc > 0 or (rc < 0 and open_mpi_abort)) and len(errors) == 1 and not crash and not missing
     if not ok:
         print(out[-3000:])
     where = f" [{nprocs} ranks]" if nprocs > 1 else ""
