@@ -465,7 +465,8 @@ def control(name, deck):
 # ------------------------------------------------------------------------------------------
 def aborted_in_open_mpi(out):
     """Under the sanitizers (tools/run_sanitized.sh preloads ASan into lmp, and with the
-    environment into mpiexec too) an error found on one of several ranks ends in MPI_Abort,
+    environment into mpiexec and a singleton's helper too) an error can end in MPI_Abort (one
+    rank's error on several ranks, or Error::one on one),
     during which Open MPI's own runtime (orte/pmix, in mpiexec or in a rank) trips ASan with a
     heap-use-after-free, and the job is then killed with SIGABRT. That is Open MPI's, not the
     package's: accepted only if every sanitizer report is in Open MPI's libraries and none
@@ -489,7 +490,7 @@ def judge(name, deck, needles, nprocs=1, variables=None):
     crash = [s for s in CRASH if s in out]
     # the sanitizers' MPI_Abort path (see aborted_in_open_mpi): crash text and SIGABRT are
     # Open MPI's; the ERROR line is still required
-    open_mpi_abort = nprocs > 1 and (crash or rc < 0) and aborted_in_open_mpi(out)
+    open_mpi_abort = bool(crash or rc < 0) and aborted_in_open_mpi(out)
     if open_mpi_abort:    # only the words of that path are forgiven, not a segfault or terminate
         crash = [w for w in crash if w not in ("signal", "Aborted", "AddressSanitizer", "core dumped")]
     missing = [n for n in needles if not any(n in l for l in errors)]
