@@ -169,10 +169,7 @@ double ContactSolver::largest_approach() const
 double ContactSolver::residual(const double *const *v, const double *dv) const
 {
   double worst = 0.0;
-  for (int k : coupled_) {
-    const Contact &c = contacts_[k];
-    worst = std::max(worst, violation(c, normal_velocity(c, v, dv)));
-  }
+  worst_contact(v, dv, worst);
   return worst;
 }
 
