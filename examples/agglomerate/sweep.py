@@ -64,7 +64,7 @@ except ImportError:
     # system interpreter, once (the variable stops a loop if that one lacks them too)
     if os.path.exists("/usr/bin/python3") and not os.environ.get("WETAGG_SWEEP_REEXEC"):
         os.environ["WETAGG_SWEEP_REEXEC"] = "1"
-        os.execv("/usr/bin/python3", ["/usr/bin/python3", os.path.abspath(__file__)] + sys.argv[1:])
+        os.execv("/usr/bin/python3", ["/usr/bin/python3", os.path.abspath(sys.argv[0])] + sys.argv[1:])
     raise SystemExit("ERROR: sweep.py needs numpy, scipy and matplotlib "
                      "(apt-get install python3-numpy python3-scipy python3-matplotlib)")
 
@@ -100,17 +100,21 @@ COST_STARTUP = 0.3
 
 
 class Case:
-    """One run of the deck: St_def, agglomerate diameter, seed and (optional) binder model."""
+    """One run of the deck: St_def, agglomerate diameter, seed, (optional) binder model and
+    (optional) other deck variables as (name, value) pairs."""
 
-    def __init__(self, st, da, seed, model=None):
-        self.st, self.da, self.seed, self.model = st, da, seed, model
+    def __init__(self, st, da, seed, model=None, extra=()):
+        self.st, self.da, self.seed, self.model, self.extra = st, da, seed, model, tuple(extra)
         self.prior = None    # estimated cost (prior_cost), set by run_cases
 
     @property
     def name(self):
-        """Directory name; the model is part of it so that both models can share DIR."""
+        """Directory name; the model and the other variables are part of it so that
+        several studies can share DIR."""
         name = f"St{self.st:g}_da{self.da:g}_seed{self.seed}"
-        return name + f"_{safe(self.model)}" if self.model else name
+        if self.model:
+            name += f"_{safe(self.model)}"
+        return name + "".join(f"_{safe(k)}{safe(v)}" for k, v in self.extra)
 
     def command(self, lmp, plugin, strain):
         """The LAMMPS command line (run in the case directory, one rank, on the copy of the
@@ -122,6 +126,8 @@ class Case:
         if self.model:
             # only when asked: the paper's model is the deck's default
             cmd += ["-var", "binder", self.model]
+        for key, value in self.extra:
+            cmd += ["-var", key, value]
         return cmd
 
 
