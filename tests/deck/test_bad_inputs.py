@@ -9,7 +9,7 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-from wetagg_testlib import PREAMBLE, Checks, run_lmp  # noqa: E402
+from wetagg_testlib import PREAMBLE, SOURCE, Checks, run_lmp  # noqa: E402
 
 c = Checks()
 WRONG_PLUGIN = os.environ.get("WETAGG_WRONG_PLUGIN", "")
@@ -172,6 +172,13 @@ timestep 0.01
 CASES = []
 
 
+def table2(**variables):
+    """The shipped Table 2 deck, small and short, with its index variables set first."""
+    settings = dict({"strain": 1, "da": 0.10}, **variables)
+    with open(os.path.join(SOURCE, "examples", "agglomerate", "in.agglomerate")) as fh:
+        return "".join(f"variable {k} index {v}\n" for k, v in settings.items()) + fh.read()
+
+
 def case(name, deck, needles, **options):
     CASES.append((name, deck, [needles] if isinstance(needles, str) else list(needles), options))
 
@@ -182,6 +189,11 @@ case("plugin for another LAMMPS version", "plugin load ${plugin}\nprint 'SHOULD 
 case("plugin file missing (the deck's guard stops it)", PREAMBLE + "print 'SHOULD NOT RUN'\n",
      ["Unknown command", "wetagg"], variables={"plugin": "/nonexistent/wetaggplugin.so"})
 case("wetagg with an argument", PREAMBLE + "wetagg 1\n", "takes no arguments, got '1'")
+
+# --- the Table 2 deck's switches -----------------------------------------------------------
+case("Table 2 deck: unknown binder", table2(binder="glue"), "binder glue is not rigid, bridges or both")
+case("Table 2 deck: unknown bridge law", table2(binder="bridges", law="capillary"),
+     "law capillary is not constant or lubrication")
 
 # --- pair_style hard/overlap: settings, coefficients, init_style --------------------------
 case("pair_style with a stray argument", pair("pair_style hard/overlap 2.5\npair_coeff * * 0.5"),
@@ -438,6 +450,7 @@ assert sum(1 for n, *_ in CASES if n.endswith(", again on 2 ranks")) == len(ON_T
 # controls: each deck builder, with good input, runs; so a case fails for its bad input only
 # ------------------------------------------------------------------------------------------
 CONTROLS = [
+    ("Table 2 deck, bridges with the lubrication law", table2(binder="bridges", law="lubrication", rupture=0.3)),
     ("pair_coeff from the shipped potential file",
      pair("pair_style hard/overlap\npair_coeff * * wetagg_table2.restitution granular agglomerate\n"
           "set type 1 diameter 1.0", ntypes=2)),
