@@ -4,13 +4,15 @@ E and m_a/m_a0 against time at St_def = 0.013 (Table 3) and against St_def at a 
 (Table 4), over ten seeds each, with the number of agglomerates unbroken out of ten.
 
   python3 breakage.py [--St ST ...] [--table3-St 0.013] [--seeds SEED ...] [--strain 100]
-                      [--rupture 0.3] [--da 0.20] [--jobs N] [--outdir DIR] [--dry-run]
+                      [--rupture 0.3] [--da 0.20] [--law constant|lubrication] [--hmin 0.01]
+                      [--jobs N] [--outdir DIR] [--dry-run]
 
 Each case is the Table 2 deck with `-var binder bridges -var rupture R` (bridges between the
 agglomerate's disks with the constant law, which relaxes a pair with the paper's Stokes
 time, so St_def keeps its meaning; a bridge breaks when its gap exceeds R particle
-diameters and re-forms on contact; doc/fix_binder_bridges.rst). It runs in
-DIR/St<St>_da<da>_seed<seed>_bridges_rupture<R>/ through sweep.py's machinery: the same
+diameters and re-forms on contact; doc/fix_binder_bridges.rst); --law lubrication uses the
+squeeze-film law instead, with the viscosity whose Stokes drag gives the same tau. It runs in
+DIR/St<St>_da<da>_seed<seed>_bridges_rupture<R>[_law..._hmin...]/ through sweep.py's machinery: the same
 resuming, parallel jobs, progress line and lock. The default St_def are the experiments'
 seven of Table 4 (0.00089 to 0.094) and Table 3's 0.013; the default seeds are ten.
 
@@ -52,6 +54,9 @@ T, COUNT, MASS, SINGLES, BROKEN, ATOMS, ELONGATION = 1, 2, 3, 4, 5, 6, 7
 
 def cases(args):
     extra = [("rupture", f"{args.rupture:g}")]
+    if args.law != "constant":
+        # only when asked, so that the constant law's directories keep their names
+        extra += [("law", args.law), ("hmin", f"{args.hmin:g}")]
     sts = sorted(set(args.St) | {args.table3_St})
     return [sweep.Case(st, args.da, seed, "bridges", extra) for st in sts for seed in args.seeds]
 
@@ -81,7 +86,8 @@ def analyse(all_cases, args):
     for c in all_cases:
         by_st.setdefault(c.st, []).append(rows[c.name])
     n = len(args.seeds)
-    md = [f"# Breakage in the experiments' format (bridge model, constant law, rupture gap "
+    law = "constant law" if args.law == "constant" else f"lubrication law, hmin {args.hmin:g} d"
+    md = [f"# Breakage in the experiments' format (bridge model, {law}, rupture gap "
           f"{args.rupture:g} d, d_a = {args.da:g}, {n} seeds, {args.strain:g} strain units)", "",
           "Broken: largest piece of the bridge network below 0.9 of the agglomerate's initial mass. "
           "E and m_a/m_a0: mean ± standard error over the unbroken runs (as the paper's tables "
@@ -144,10 +150,11 @@ def analyse(all_cases, args):
     ax2.set_ylim(-0.5, max(n, 10) + 0.5)
     ax2.legend(frameon=False, fontsize=7)
     fig.tight_layout()
-    png = os.path.join(args.outdir, "breakage.png")
+    tag = "" if args.law == "constant" else f"_{args.law}"
+    png = os.path.join(args.outdir, f"breakage{tag}.png")
     fig.savefig(png, dpi=120)
     plt.close(fig)
-    table = os.path.join(args.outdir, "breakage.md")
+    table = os.path.join(args.outdir, f"breakage{tag}.md")
     with open(table, "w") as fh:
         fh.write("\n".join(md) + "\n")
     print("\n".join(md))
@@ -163,6 +170,9 @@ def parse_args(argv=None):
     ap.add_argument("--strain", type=float, default=100, help="strain units per run")
     ap.add_argument("--rupture", type=float, default=0.3, help="rupture gap in particle diameters")
     ap.add_argument("--da", type=float, default=0.20, help="agglomerate diameter (0.20: Table 2)")
+    ap.add_argument("--law", choices=("constant", "lubrication"), default="constant",
+                    help="bridge law (the deck's -var law; lubrication: viscosity from tau by Stokes' law)")
+    ap.add_argument("--hmin", type=float, default=0.01, help="lubrication: smallest gap in particle diameters")
     ap.add_argument("--jobs", type=int, default=len(os.sched_getaffinity(0)))
     ap.add_argument("--outdir", default=os.path.join(sweep.REPO, "run", "breakage"))
     ap.add_argument("--dry-run", action="store_true", help="list the cases and their state, run nothing")
@@ -170,7 +180,7 @@ def parse_args(argv=None):
     ap.add_argument("--plugin", default=os.environ.get("WETAGG_PLUGIN")
                     or os.path.join(sweep.REPO, "build-stable", "wetaggplugin.so"))
     a = ap.parse_args(argv)
-    for name, value in (("--rupture", a.rupture), ("--strain", a.strain), ("--da", a.da)):
+    for name, value in (("--rupture", a.rupture), ("--strain", a.strain), ("--da", a.da), ("--hmin", a.hmin)):
         if not value > 0:
             raise SystemExit(f"ERROR: {name} {value:g} must be positive")
     if any(not st > 0 for st in a.St + [a.table3_St]):
