@@ -27,7 +27,6 @@ strain, so Table 3 is compared in its trend only: the simulation's rows are ever
 --strain. DIR/breakage.md holds the tables (also printed), DIR/breakage.png the figure.
 """
 import argparse
-import fcntl
 import math
 import os
 import sys
@@ -176,9 +175,7 @@ def parse_args(argv=None):
     ap.add_argument("--jobs", type=int, default=len(os.sched_getaffinity(0)))
     ap.add_argument("--outdir", default=os.path.join(sweep.REPO, "run", "breakage"))
     ap.add_argument("--dry-run", action="store_true", help="list the cases and their state, run nothing")
-    ap.add_argument("--lmp", default=os.environ.get("WETAGG_LMP") or os.path.join(sweep.CACHE, "build-stable", "lmp"))
-    ap.add_argument("--plugin", default=os.environ.get("WETAGG_PLUGIN")
-                    or os.path.join(sweep.REPO, "build-stable", "wetaggplugin.so"))
+    sweep.add_lammps_args(ap)
     a = ap.parse_args(argv)
     for name, value in (("--rupture", a.rupture), ("--strain", a.strain), ("--da", a.da), ("--hmin", a.hmin)):
         if not value > 0:
@@ -204,22 +201,8 @@ def main():
         print(f"{len(todo_all)} cases in {args.outdir}: {len(finished)} finished, {len(todo)} to run; "
               f"about {sweep.hms(sweep.makespan(est, args.jobs))} on {args.jobs} jobs (sweep.py's cost model)")
         return
-    for path in (args.lmp, args.plugin):
-        if not os.path.exists(path):
-            raise SystemExit(f"ERROR: {path} not found (run tools/bootstrap.sh first, or give --lmp/--plugin)")
-    os.makedirs(args.outdir, exist_ok=True)
-    lock = open(os.path.join(args.outdir, sweep.LOCK), "w")
-    try:
-        fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
-    except BlockingIOError:
-        raise SystemExit(f"ERROR: another sweep is running in {args.outdir}")
-    print(f"{len(todo_all)} cases in {args.outdir}: {len(finished)} already finished, {len(todo)} to run "
-          f"on {args.jobs} job(s)", file=sys.stderr, flush=True)
-    failed = sweep.run_cases(todo, args, len(finished), len(todo_all)) if todo else []
-    if failed:
-        print(f"ERROR: {len(failed)} case(s) failed: {', '.join(failed)}; no tables written; "
-              f"run the same command again to rerun them", file=sys.stderr)
-        sys.exit(1)
+    lock = sweep.take_outdir(args)    # noqa: F841 (held while the process lives)
+    sweep.run_or_exit(todo, args, len(finished), len(todo_all), "tables")
     analyse(todo_all, args)
 
 

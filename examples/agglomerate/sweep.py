@@ -736,6 +736,39 @@ def analyse(cases, args):
 # ----------------------------------------------------------------------------- main
 
 
+def add_lammps_args(ap):
+    """--lmp and --plugin, defaulting to the environment, then to tools/bootstrap.sh's builds."""
+    ap.add_argument("--lmp", default=os.environ.get("WETAGG_LMP") or os.path.join(CACHE, "build-stable", "lmp"))
+    ap.add_argument("--plugin", default=os.environ.get("WETAGG_PLUGIN")
+                    or os.path.join(REPO, "build-stable", "wetaggplugin.so"))
+
+
+def take_outdir(args):
+    """Checks the LAMMPS paths, creates DIR and takes its lock (returned; held while the
+    process keeps it): two sweeps on one directory would run (and wipe) the same cases."""
+    for path in (args.lmp, args.plugin):
+        if not os.path.exists(path):
+            raise SystemExit(f"ERROR: {path} not found (run tools/bootstrap.sh first, or give --lmp/--plugin)")
+    os.makedirs(args.outdir, exist_ok=True)
+    lock = open(os.path.join(args.outdir, LOCK), "w")
+    try:
+        fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except BlockingIOError:
+        raise SystemExit(f"ERROR: another sweep is running in {args.outdir}")
+    return lock
+
+
+def run_or_exit(todo, args, nfinished, ncases, outputs):
+    """Runs the unfinished cases; exits 1 naming the failed ones (then no 'outputs' are written)."""
+    print(f"{ncases} cases in {args.outdir}: {nfinished} already finished, {len(todo)} to run "
+          f"on {args.jobs} job(s)", file=sys.stderr, flush=True)
+    failed = run_cases(todo, args, nfinished, ncases) if todo else []
+    if failed:
+        print(f"ERROR: {len(failed)} case(s) failed: {', '.join(failed)}; no {outputs} written; "
+              f"run the same command again to rerun them", file=sys.stderr)
+        sys.exit(1)
+
+
 def parse_args(argv=None):
     """Command line; defaults are the paper's full study."""
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -750,9 +783,7 @@ def parse_args(argv=None):
     ap.add_argument("--outdir", default=os.path.join(REPO, "run", "sweep"))
     ap.add_argument("--dry-run", action="store_true", help="list the cases and their state, run nothing")
     ap.add_argument("--floor", type=float, default=1e-4, help="floor of E - 1 in the St* fit")
-    ap.add_argument("--lmp", default=os.environ.get("WETAGG_LMP") or os.path.join(CACHE, "build-stable", "lmp"))
-    ap.add_argument("--plugin", default=os.environ.get("WETAGG_PLUGIN")
-                    or os.path.join(REPO, "build-stable", "wetaggplugin.so"))
+    add_lammps_args(ap)
     a = ap.parse_args(argv)
     # the same value twice would be one directory run twice at once
     a.St, a.da, a.seeds = (list(dict.fromkeys(v)) for v in (a.St, a.da, a.seeds))
@@ -783,23 +814,8 @@ def main():
               f"(this script's cost model, measured on a 2-core development machine)")
         return
 
-    for path in (args.lmp, args.plugin):
-        if not os.path.exists(path):
-            raise SystemExit(f"ERROR: {path} not found (run tools/bootstrap.sh first, or give --lmp/--plugin)")
-    os.makedirs(args.outdir, exist_ok=True)
-    lock = open(os.path.join(args.outdir, LOCK), "w")
-    try:
-        # two sweeps on one directory would run (and wipe) the same cases at once
-        fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
-    except BlockingIOError:
-        raise SystemExit(f"ERROR: another sweep is running in {args.outdir}")
-    print(f"{len(cases)} cases in {args.outdir}: {len(finished)} already finished, {len(todo)} to run "
-          f"on {args.jobs} job(s)", file=sys.stderr, flush=True)
-    failed = run_cases(todo, args, len(finished), len(cases)) if todo else []
-    if failed:
-        print(f"ERROR: {len(failed)} case(s) failed: {', '.join(failed)}; no figures written; "
-              f"run the same command again to rerun them", file=sys.stderr)
-        sys.exit(1)
+    lock = take_outdir(args)    # noqa: F841 (held while the process lives)
+    run_or_exit(todo, args, len(finished), len(cases), "figures")
     analyse(cases, args)
 
 
