@@ -165,6 +165,11 @@ FixBinderBridges::FixBinderBridges(LAMMPS *lmp, int narg, char **arg) :
 
   network = wetagg::BridgeNetwork(domain->dimension);
 
+  // the bridges' impulses are forces over the step: their virial enters compute pressure
+  // and compute stress/atom, as a pair style's does ('fix_modify ID virial no' leaves it out)
+  virial_global_flag = virial_peratom_flag = 1;
+  thermo_virial = 1;
+
   // with form > 0 the neighbor list must hold every pair of the group within 'form' of
   // contact: the fix asks for a rebuild before atoms have moved far enough to miss one
   if (form > 0.0) {
@@ -289,8 +294,9 @@ void FixBinderBridges::setup_pre_force(int vflag)
   pre_force(vflag);
 }
 
-void FixBinderBridges::setup(int)
+void FixBinderBridges::setup(int vflag)
 {
+  v_init(vflag);
   warned = false;
   double local = 0.0;
   for (int i = 0; i < atom->nlocal; ++i)
@@ -336,8 +342,9 @@ void FixBinderBridges::pre_force(int)
   }
 }
 
-void FixBinderBridges::post_force(int)
+void FixBinderBridges::post_force(int vflag)
 {
+  v_init(vflag);
   bridge_step(false);
   count_rotation();
 }
@@ -543,6 +550,8 @@ void FixBinderBridges::bridge_step(bool at_setup)
     for (size_t b = 0; b < held.size(); ++b)
       for (int k = 0; k < 3; ++k) impulse[held[b].i][3 * held[b].slot + k] = solved[b].lambda[k];
     local_diss = network.dissipation();
+    // (LAMMPS 2021's Fix::v_setup leaves vflag_either unset: test the two flags)
+    if (vflag_global || vflag_atom) tally_virial();
     last_iterations = res.iterations;
     last_residual = res.residual;
     last_solve_step = update->ntimestep;
@@ -568,6 +577,36 @@ void FixBinderBridges::bridge_step(bool at_setup)
   initialised = 1;
   dissipated += all[3];
   check_list_reach();
+}
+
+// A bridge's impulse lambda on j (-lambda on i) spread over the step is a pair force
+// lambda/dt between centres d = x_j - x_i apart: virial components d_a lambda_b / dt, as
+// a pair style tallies r_ij F_i (the tangential part makes xy differ from yx; like the
+// pair styles, the xy, xz, yz entries take d_x l_y, d_x l_z, d_y l_z). Per atom, half to
+// each end; a ghost end's half is added into its owner.
+void FixBinderBridges::tally_virial()
+{
+  double **x = atom->x;
+  const int nall = atom->nlocal + atom->nghost;
+  const double inv_dt = 1.0 / update->dt;
+  if (vflag_atom) atom_virial.assign(6 * static_cast<size_t>(nall), 0.0);
+  for (const Held &h : held) {
+    const double *l = &impulse[h.i][3 * h.slot];
+    const double d[3] = {x[h.j][0] - x[h.i][0], x[h.j][1] - x[h.i][1], x[h.j][2] - x[h.i][2]};
+    const double w[6] = {d[0] * l[0] * inv_dt, d[1] * l[1] * inv_dt, d[2] * l[2] * inv_dt,
+                         d[0] * l[1] * inv_dt, d[0] * l[2] * inv_dt, d[1] * l[2] * inv_dt};
+    if (vflag_global)
+      for (int k = 0; k < 6; ++k) virial[k] += w[k];
+    if (vflag_atom)
+      for (int k = 0; k < 6; ++k) {
+        atom_virial[6 * static_cast<size_t>(h.i) + k] += 0.5 * w[k];
+        atom_virial[6 * static_cast<size_t>(h.j) + k] += 0.5 * w[k];
+      }
+  }
+  if (!vflag_atom) return;
+  reverse_add(atom_virial, 6);
+  for (int i = 0; i < atom->nlocal; ++i)
+    for (int k = 0; k < 6; ++k) vatom[i][k] += atom_virial[6 * static_cast<size_t>(i) + k];
 }
 
 /* ---------------------------------------------------------------------- */

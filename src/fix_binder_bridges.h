@@ -112,6 +112,7 @@ class FixBinderBridges : public Fix {
   std::vector<Held> held;
 
   std::vector<double> snapshot;    // x, v, omega of the owned atoms before the forces (9 each)
+  std::vector<double> atom_virial; // per-atom virial of a step, 6 per owned+ghost atom
   std::vector<double> delta;       // their changes since, forwarded to the ghosts (9 each)
   std::vector<double> inv_mass, inv_inertia;
   std::vector<double> xbuild;      // owned group atoms' positions at the last list build (form > 0)
@@ -134,6 +135,7 @@ class FixBinderBridges : public Fix {
   double rmax;             // largest radius in the group
 
   void bridge_step(bool at_setup);
+  void tally_virial();
   void sync_ghosts();
   void update_topology(int &nrupt, int &nform);
   int find_bridge(int holder, tagint other) const;

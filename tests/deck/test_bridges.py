@@ -524,4 +524,71 @@ read_restart half.restart
 
 # bad input, including a partner lost beyond the ghost cutoff on 2 ranks:
 # tests/deck/test_bad_inputs.py
+# ---------------------------------------------------------------------------------------
+# 7. Virial: the bridges' impulses over a step are pair forces, so with no other force
+# (pair_style zero) the global virial must equal sum_i xu_i (x) m_i (v1_i - v0_i) / dt over
+# the step (unwrapped positions, the cluster contiguous in them), component by component
+# (xy = sum x F_y); compute stress/atom must sum to minus it; fix_modify virial no removes
+# it. A 5 x 4 cluster across the periodic x boundary, 1 rank and 2 ranks (processors 2 1 1:
+# bridges across the processor boundary, whose ghost ends' per-atom halves go to their owners).
+# ---------------------------------------------------------------------------------------
+def virial_deck(data, virial="yes"):
+    return head(extra="") + f"""read_data {data}
+pair_style zero 1.5
+pair_coeff * *
+neighbor 0.3 bin
+neigh_modify delay 0 every 1 check yes
+fix move all nve/sphere disc
+fix 2d all enforce2d
+fix br all binder/bridges law constant tau 0.05 form 0.05 tolerance 1e-13
+fix_modify br virial {virial}
+compute p all pressure NULL virial
+compute sa all stress/atom NULL virial
+compute ss all reduce sum c_sa[1] c_sa[2] c_sa[4]
+variable area equal lx*ly
+thermo_style custom step c_p[1] c_p[2] c_p[4] c_ss[1] c_ss[2] c_ss[3] v_area f_br[1]
+thermo_modify norm no format float %.17g
+thermo 1
+timestep 0.01
+run 0
+write_dump all custom before.dump id xu yu vx vy mass modify sort id format float %.17g
+run 1
+write_dump all custom after.dump id xu yu vx vy mass modify sort id format float %.17g
+"""
+
+
+wd = workdir()
+data = os.path.join(wd, "virial.data")
+write_data(data, cluster_atoms(2, (5, 4, 1), (9.6, 0.0, 0.0), 11), 2)
+for nprocs, virial in ((1, "yes"), (2, "yes"), (1, "no")):
+    deck = virial_deck(data, virial)
+    if nprocs == 2:
+        deck = deck.replace("atom_style sphere", "atom_style sphere\nprocessors 2 1 1", 1)
+    out, rdir = run_ok(deck, workdir=tempfile.mkdtemp(dir=wd), nprocs=nprocs)
+    row = thermo(out)[-1]
+    _, before = read_dump(os.path.join(rdir, "before.dump"))
+    _, after = read_dump(os.path.join(rdir, "after.dump"))
+    dt = 0.01
+    w = {"xx": 0.0, "yy": 0.0, "xy": 0.0}
+    for i, (xu, yu, vx, vy, m) in after.items():
+        fx, fy = m * (vx - before[i][2]) / dt, m * (vy - before[i][3]) / dt
+        w["xx"] += xu * fx
+        w["yy"] += yu * fy
+        w["xy"] += xu * fy
+    area = row["v_area"]
+    got = {"xx": row["c_p[1]"] * area, "yy": row["c_p[2]"] * area, "xy": row["c_p[4]"] * area}
+    per_atom = {"xx": -row["c_ss[1]"], "yy": -row["c_ss[2]"], "xy": -row["c_ss[3]"]}
+    scale = max(abs(v) for v in w.values())
+    if virial == "yes":
+        err = max(abs(got[k] - w[k]) for k in w) / scale
+        err_atom = max(abs(per_atom[k] - w[k]) for k in w) / scale
+        c.check(scale > 1e-3 and err < 1e-9 and err_atom < 1e-9,
+                f"virial, {nprocs} rank(s), {row['f_br[1]']:.0f} bridges: pressure x area "
+                f"{got['xx']:.6g} {got['yy']:.6g} {got['xy']:.6g} against sum x (x) m dv/dt "
+                f"{w['xx']:.6g} {w['yy']:.6g} {w['xy']:.6g} (relative {err:.1e}; stress/atom {err_atom:.1e})")
+    else:
+        c.check(scale > 1e-3 and max(abs(v) for v in got.values()) == 0.0 and max(abs(v) for v in per_atom.values()) == 0.0,
+                f"fix_modify virial no: pressure and stress/atom without the bridges ({got['xx']:.3g}, {per_atom['xx']:.3g})")
+
+
 c.finish()
