@@ -4,7 +4,8 @@ e = 0.5, sheared for 100 strain units with pair_style hard/overlap (f = 0.02), a
 stock LAMMPS soft spheres (pair gran/hooke) tuned to the same restitution and a 2 %
 maximum overlap, in the same invocation, one core each.
 
-  python3 examples/bench/bench.py [--repeats 3] [--gran-strain 2] [--write-doc doc/performance.md]
+  python3 examples/bench/bench.py [--repeats 3] [--gran-warmup 30] [--gran-strain 5]
+                                  [--write-doc doc/performance.md]
 
 Soft-sphere parameters (linear spring-dashpot, meff = m/2, F = kn delta - meff gn v_n):
   zeta  = -ln e / sqrt(pi^2 + ln^2 e)                 damping ratio for restitution e
@@ -13,8 +14,11 @@ Soft-sphere parameters (linear spring-dashpot, meff = m/2, F = kn delta - meff g
   kn    = meff (v_ref phi / (0.02 d))^2,  phi = exp(-zeta/sqrt(1-zeta^2) atan(sqrt(1-zeta^2)/zeta))
                                                       so a v_ref impact overlaps 2 % at most
   gn    = 2 zeta sqrt(kn/meff),  dt = t_c/50,  t_c = pi / (sqrt(kn/meff) sqrt(1-zeta^2))
-The soft run starts from the hard run's final steady state and is timed over a few strain
-units; costs are compared per unit strain.
+The soft spheres start from the hard run's final state and are first sheared, untimed, for
+--gran-warmup strain units (they heat up: their own steady state differs from the hard
+disks'); the timed repeats start from that state and run --gran-strain units each, and the
+soft-sphere stresses are taken over them (their first and second halves are both reported,
+to show the state is steady). Costs are compared per unit strain.
 """
 import argparse
 import math
@@ -28,7 +32,7 @@ import time
 HERE = os.path.dirname(os.path.abspath(__file__))
 SOURCE = os.path.dirname(os.path.dirname(HERE))
 sys.path.insert(0, os.path.join(SOURCE, "examples", "hopkins-louge"))
-from analyze import NAMES, mean_stresses  # noqa: E402
+from analyze import COLUMNS, NAMES, NORM, mean_stresses  # noqa: E402
 
 CACHE = os.environ.get("WETAGG_CACHE", os.path.expanduser("~/.cache/wetagg"))
 LMP = os.environ.get("WETAGG_LMP", os.path.join(CACHE, "build-stable", "lmp"))
@@ -92,11 +96,22 @@ def hard_run(wd, strain, final):
     return wall, steps, coll, temps, out
 
 
+def window_halves(path):
+    """[(mean over the first half of the windows, over the second half)] for NAMES."""
+    rows = [list(map(float, l.split())) for l in open(path) if l.strip() and not l.startswith("#")]
+    half = len(rows) // 2
+    if half == 0:
+        return [(float("nan"), float("nan"))] * len(NAMES)
+    return [(sum(r[col] for r in rows[:half]) * NORM / half, sum(r[col] for r in rows[half:2 * half]) * NORM / half)
+            for col in COLUMNS]
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--strain", type=float, default=100)
-    ap.add_argument("--gran-strain", type=float, default=2.0)
+    ap.add_argument("--gran-strain", type=float, default=5.0)
+    ap.add_argument("--gran-warmup", type=float, default=30.0)
     ap.add_argument("--workdir", default=os.path.join(os.getcwd(), "bench-run"))
     ap.add_argument("--write-doc", default="")
     a = ap.parse_args()
@@ -119,12 +134,16 @@ def main():
     tc = math.pi / (w0 * math.sqrt(1 - zeta ** 2))
     dt = tc / 50
 
+    def gran_run(data, strain, out, write="none"):
+        return run([LMP, "-in", os.path.join(HERE, "in.bench-gran"), "-log", "none",
+                    "-var", "data", data, "-var", "kn", repr(kn), "-var", "gamman", repr(gn),
+                    "-var", "dt", repr(dt), "-var", "strain", str(strain), "-var", "out", out,
+                    "-var", "write", write], a.workdir)
+
+    warm_wall, _ = gran_run("steady.data", a.gran_warmup, "granwarm", "steady-gran.data")
     gran = []
     for _ in range(a.repeats):
-        wall, out = run([LMP, "-in", os.path.join(HERE, "in.bench-gran"), "-log", "none",
-                         "-var", "data", "steady.data", "-var", "kn", repr(kn), "-var", "gamman", repr(gn),
-                         "-var", "dt", repr(dt), "-var", "strain", str(a.gran_strain), "-var", "out", "gran"],
-                        a.workdir)
+        wall, out = gran_run("steady-gran.data", a.gran_strain, "gran")
         gran.append((wall, loop_steps(out)))
     gran_wall = statistics.median(g[0] for g in gran)
     gran_steps = gran[0][1]
@@ -132,6 +151,7 @@ def main():
         gran_stress, _ = mean_stresses(os.path.join(a.workdir, "gran.stress.dat"), discard=0, nblock=4)
     except ValueError:
         gran_stress = [(float("nan"), float("nan"))] * 6
+    halves = window_halves(os.path.join(a.workdir, "gran.stress.dat"))
 
     hard_wall = statistics.median(walls)
     per_strain_hard = hard_wall / a.strain
@@ -152,16 +172,18 @@ def main():
     params = (f"Steady granular temperature of the hard run T = {T:.4f} (shear rate 1, d = m = 1), "
               f"v_ref = {vref:.4f}; soft spheres: zeta = {zeta:.4f}, kn = {kn:.4g}, gamma_n = {gn:.4g}, "
               f"t_c = {tc:.4g}, dt = {dt:.4g}.")
-    stress = ["| stress / (rho_p d^2 rate^2) | hard/overlap | gran/hooke |", "|---|---|---|"]
-    for name, (m1, e1), (m2, e2) in zip(NAMES, hard_stress, gran_stress):
-        stress.append(f"| {name} | {m1:.3f} +- {e1:.3f} | {m2:.3f} +- {e2:.3f} |")
+    stress = ["| stress / (rho_p d^2 rate^2) | hard/overlap | gran/hooke | gran/hooke, halves of its window |",
+              "|---|---|---|---|"]
+    for name, (m1, e1), (m2, e2), (h1, h2) in zip(NAMES, hard_stress, gran_stress, halves):
+        stress.append(f"| {name} | {m1:.3f} +- {e1:.3f} | {m2:.3f} +- {e2:.3f} | {h1:.3f} / {h2:.3f} |")
     targets = [f"- 100-strain run under 10 s on one core: {'met' if hard_wall < 10 else 'MISSED'} "
                f"({hard_wall:.2f} s median; the paper needed about 3 CPU hours on a MIPS R8000)",
-               f"- at least 20 x faster per unit strain than gran/hooke: "
-               f"{'met' if per_strain_gran / per_strain_hard >= 20 else 'MISSED'} ({per_strain_gran / per_strain_hard:.1f} x)"]
+               f"- at least 30 x faster per unit strain than gran/hooke in its steady state: "
+               f"{'met' if per_strain_gran / per_strain_hard >= 30 else 'MISSED'} ({per_strain_gran / per_strain_hard:.1f} x)"]
     report = "\n".join(rows + ["", params, "", *stress, "",
                                f"Hard-disk stresses over strain 20-{a.strain:g}; soft-sphere stresses over its "
-                               f"{a.gran_strain:g} strain units from the same steady state (4 blocks).", "",
+                               f"{a.gran_strain:g} timed strain units (4 blocks), after {a.gran_warmup:g} untimed "
+                               f"strain units of warm-up from the hard run's state ({warm_wall:.1f} s).", "",
                                "Targets:", *targets, ""])
     print(report)
     if a.write_doc:
