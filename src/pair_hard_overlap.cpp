@@ -441,12 +441,12 @@ bool PairHardOverlap::solve_contacts(int nlocal, int nall, double accept)
   MPI_Allreduce(&local, &worst, 1, MPI_DOUBLE, MPI_MAX, world);
   if (worst <= accept) return true;
   dvy.resize(dv.size());
-  solver.apgd_begin(dv.data(), dvy.data(), nall);
+  solver.apgd_begin(dv.data(), dvy.data(), nall, inv_mass.data());
   while (sweeps_done < max_sweeps) {
     const double part = solver.apgd_gradient_step(v, dvy.data(), nlocal);
     double restart = 0.0;
     MPI_Allreduce(&part, &restart, 1, MPI_DOUBLE, MPI_SUM, world);
-    solver.apgd_advance(restart, dv.data(), dvy.data(), inv_mass.data(), nlocal);
+    solver.apgd_advance(restart, dv.data(), dvy.data(), nlocal);
     ++sweeps_done;
     if (sweeps_done % 4 == 0 || sweeps_done >= max_sweeps) {
       comm_mode = COMM_INCREMENTS;

@@ -187,13 +187,35 @@ int ContactSolver::worst_contact(const double *const *v, const double *dv, doubl
   return worst;
 }
 
-void ContactSolver::apgd_begin(const double *dvx, double *dvy, int nall)
+void ContactSolver::apgd_begin(const double *dvx, double *dvy, int nall, const double *inv_mass)
 {
   yimp_.resize(coupled_.size());
   xnew_.resize(coupled_.size());
-  for (std::size_t q = 0; q < coupled_.size(); ++q) yimp_[q] = contacts_[coupled_[q]].impulse;
+  hot_.resize(coupled_.size());
+  // what the iterations read of each coupled pair, contiguous and in their order
+  for (std::size_t q = 0; q < coupled_.size(); ++q) {
+    const Contact &c = contacts_[coupled_[q]];
+    Hot &h = hot_[q];
+    h.i = c.i;
+    h.j = c.j;
+    for (int d = 0; d < 3; ++d) h.n[d] = c.n[d];
+    h.wmu = c.weight * c.mu;
+    h.target = c.target;
+    h.inv_i = inv_mass[c.i];
+    h.inv_j = inv_mass[c.j];
+    h.impulse = c.impulse;
+    yimp_[q] = c.impulse;
+  }
   for (int d = 0; d < 3 * nall; ++d) dvy[d] = dvx[d];
   theta_ = 1.0;
+  // the particles of the coupled pairs, each once: apgd_advance copies their increments
+  touched_.clear();
+  for (int k : coupled_) {
+    touched_.push_back(contacts_[k].i);
+    touched_.push_back(contacts_[k].j);
+  }
+  std::sort(touched_.begin(), touched_.end());
+  touched_.erase(std::unique(touched_.begin(), touched_.end()), touched_.end());
 }
 
 double ContactSolver::apgd_gradient_step(const double *const *v, const double *dvy, int nowned)
@@ -202,18 +224,20 @@ double ContactSolver::apgd_gradient_step(const double *const *v, const double *d
   // the return value (restart test grad . (x_new - x_old)) counts a pair seen twice (with
   // a non-owned copy) half each time, so its sum over ranks is the same everywhere
   double restart = 0.0;
-  for (std::size_t q = 0; q < coupled_.size(); ++q) {
-    const Contact &c = contacts_[coupled_[q]];
-    const double grad = normal_velocity(c, v, dvy) - c.target;
-    xnew_[q] = std::max(0.0, yimp_[q] - c.weight * c.mu * grad);
-    const double share = (c.i < nowned && c.j < nowned) ? 1.0 : 0.5;
-    restart += share * grad * (xnew_[q] - c.impulse);
+  for (std::size_t q = 0; q < hot_.size(); ++q) {
+    const Hot &h = hot_[q];
+    const double *vi = v[h.i], *vj = v[h.j], *di = dvy + 3 * h.i, *dj = dvy + 3 * h.j;
+    const double g = (vi[0] + di[0] - vj[0] - dj[0]) * h.n[0] + (vi[1] + di[1] - vj[1] - dj[1]) * h.n[1] +
+        (vi[2] + di[2] - vj[2] - dj[2]) * h.n[2];
+    const double grad = g - h.target;
+    xnew_[q] = std::max(0.0, yimp_[q] - h.wmu * grad);
+    const double share = (h.i < nowned && h.j < nowned) ? 1.0 : 0.5;
+    restart += share * grad * (xnew_[q] - h.impulse);
   }
   return restart;
 }
 
-void ContactSolver::apgd_advance(double restart_sum, double *dvx, double *dvy, const double *inv_mass,
-                                 int nowned)
+void ContactSolver::apgd_advance(double restart_sum, double *dvx, double *dvy, int nowned)
 {
   double beta = 0.0;
   if (restart_sum > 0.0) {
@@ -225,36 +249,34 @@ void ContactSolver::apgd_advance(double restart_sum, double *dvx, double *dvy, c
     theta_ = next;
   }
   // x_new - x_old changes the increments of x; y = x_new + beta (x_new - x_old)
-  for (std::size_t q = 0; q < coupled_.size(); ++q) {
-    Contact &c = contacts_[coupled_[q]];
-    const double step = xnew_[q] - c.impulse;
-    c.impulse = xnew_[q];
+  for (std::size_t q = 0; q < hot_.size(); ++q) {
+    Hot &h = hot_[q];
+    const double step = xnew_[q] - h.impulse;
+    h.impulse = xnew_[q];
+    contacts_[coupled_[q]].impulse = xnew_[q];
     yimp_[q] = xnew_[q] + beta * step;
     xnew_[q] = step;    // kept for the extrapolated increments below
     if (step == 0.0) continue;
-    const double pi = step * inv_mass[c.i], pj = step * inv_mass[c.j];
-    for (int d = 0; d < 3; ++d) {
-      if (c.i < nowned) dvx[3 * c.i + d] += pi * c.n[d];
-      if (c.j < nowned) dvx[3 * c.j + d] -= pj * c.n[d];
-    }
+    const double pi = step * h.inv_i, pj = step * h.inv_j;
+    if (h.i < nowned)
+      for (int d = 0; d < 3; ++d) dvx[3 * h.i + d] += pi * h.n[d];
+    if (h.j < nowned)
+      for (int d = 0; d < 3; ++d) dvx[3 * h.j + d] -= pj * h.n[d];
   }
   // dvy = dvx + beta M^-1 J^T (x_new - x_old)
-  for (int k : coupled_) {
-    const Contact &c = contacts_[k];
-    for (int d = 0; d < 3; ++d) {
-      if (c.i < nowned) dvy[3 * c.i + d] = dvx[3 * c.i + d];
-      if (c.j < nowned) dvy[3 * c.j + d] = dvx[3 * c.j + d];
-    }
+  for (int p : touched_) {
+    if (p >= nowned) break;    // sorted: the rest are not owned
+    for (int d = 0; d < 3; ++d) dvy[3 * p + d] = dvx[3 * p + d];
   }
   if (beta == 0.0) return;
-  for (std::size_t q = 0; q < coupled_.size(); ++q) {
-    const Contact &c = contacts_[coupled_[q]];
+  for (std::size_t q = 0; q < hot_.size(); ++q) {
+    const Hot &h = hot_[q];
     const double step = beta * xnew_[q];
     if (step == 0.0) continue;
-    for (int d = 0; d < 3; ++d) {
-      if (c.i < nowned) dvy[3 * c.i + d] += step * inv_mass[c.i] * c.n[d];
-      if (c.j < nowned) dvy[3 * c.j + d] -= step * inv_mass[c.j] * c.n[d];
-    }
+    if (h.i < nowned)
+      for (int d = 0; d < 3; ++d) dvy[3 * h.i + d] += step * h.inv_i * h.n[d];
+    if (h.j < nowned)
+      for (int d = 0; d < 3; ++d) dvy[3 * h.j + d] -= step * h.inv_j * h.n[d];
   }
 }
 

@@ -115,9 +115,9 @@ class ContactSolver {
   // advance with that global sum. dvx: increments of the current impulses, dvy: of the
   // extrapolated ones (both 3 per particle; dvy must be current on all particles
   // before gradient_step, dvx only for residual()).
-  void apgd_begin(const double *dvx, double *dvy, int nall);
+  void apgd_begin(const double *dvx, double *dvy, int nall, const double *inv_mass);
   double apgd_gradient_step(const double *const *v, const double *dvy, int nowned);
-  void apgd_advance(double restart_sum, double *dvx, double *dvy, const double *inv_mass, int nowned);
+  void apgd_advance(double restart_sum, double *dvx, double *dvy, int nowned);
 
   // Position corrections that make each fresh collision act at its moment of contact:
   // the velocity change of pair k has acted for its time 'since', so particle i moves
@@ -135,6 +135,12 @@ class ContactSolver {
   std::vector<int> coupled_;        // pairs sharing a particle with another pair
   std::vector<double> change_;      // impulse changes of one sweep
   std::vector<double> yimp_, xnew_;  // extrapolated and projected impulses (APGD)
+  std::vector<int> touched_;        // particles of the coupled pairs, sorted, each once (APGD)
+  struct Hot {                      // a coupled pair as the APGD iterations read it
+    int i, j;
+    double n[3], wmu, target, inv_i, inv_j, impulse;
+  };
+  std::vector<Hot> hot_;
   double theta_ = 1.0;
 };
 
