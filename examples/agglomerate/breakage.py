@@ -118,9 +118,9 @@ def analyse(all_cases, args):
         states = [state_at(r, args.strain) for r in by_st[st]]
         table4[st] = states
         e, m, u = summary(states)
-        # beside the experiment at the nearest St_def (within a factor 1.5)
+        # beside the experiment at the same St_def (within 10 %)
         near = min(experiments, key=lambda x: abs(math.log(x[0] / st))) if experiments else None
-        if near and abs(math.log(near[0] / st)) < math.log(1.5):
+        if near and abs(math.log(near[0] / st)) < math.log(1.1):
             experiments.remove(near)
             exp_cells = f"{near[0]:g} | {fmt(near[1])} | {fmt(near[2])} | {near[3]}"
         else:
@@ -138,7 +138,7 @@ def analyse(all_cases, args):
     ax1b.plot([x[0] for x in EXPERIMENT_TABLE3], [x[3] for x in EXPERIMENT_TABLE3], "s--", color="grey",
               label="experiments, St_def 0.013 (minutes, top axis)")
     ax1b.set_xlabel("minutes (experiments)")
-    ax1.legend(frameon=False, fontsize=7, loc="lower left")
+    ax1.legend(frameon=False, fontsize=7, loc="center left")
     ax1b.legend(frameon=False, fontsize=7, loc="lower right")
     ax2.plot(sts, [sum(not s[0] for s in table4[st]) for st in sts], "o-", label=f"simulation, strain {args.strain:g}")
     ax2.plot([x[0] for x in EXPERIMENT_TABLE4], [x[3] for x in EXPERIMENT_TABLE4], "s--", color="grey",
