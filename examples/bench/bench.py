@@ -134,16 +134,16 @@ def main():
     tc = math.pi / (w0 * math.sqrt(1 - zeta ** 2))
     dt = tc / 50
 
-    def gran_run(data, strain, out, write="none"):
+    def gran_run(data, strain, out, save=0):
         return run([LMP, "-in", os.path.join(HERE, "in.bench-gran"), "-log", "none",
                     "-var", "data", data, "-var", "kn", repr(kn), "-var", "gamman", repr(gn),
                     "-var", "dt", repr(dt), "-var", "strain", str(strain), "-var", "out", out,
-                    "-var", "write", write], a.workdir)
+                    "-var", "save", str(save)], a.workdir)
 
-    warm_wall, _ = gran_run("steady.data", a.gran_warmup, "granwarm", "steady-gran.data")
+    warm_wall, _ = gran_run("steady.data", a.gran_warmup, "granwarm", save=1)
     gran = []
     for _ in range(a.repeats):
-        wall, out = gran_run("steady-gran.data", a.gran_strain, "gran")
+        wall, out = gran_run("granwarm.final.data", a.gran_strain, "gran")
         gran.append((wall, loop_steps(out)))
     gran_wall = statistics.median(g[0] for g in gran)
     gran_steps = gran[0][1]
