@@ -29,6 +29,14 @@ create_atoms 1 random 20 1234 NULL
 
 # the issue's deck: 'set' finds the bad value atom by atom, so it is Error::one
 BAD_MASS = SYSTEM + 'print "MARKER before the error"\nset type 1 mass -1.0\n'
+# on 2 ranks the atoms sit in the left half only (rank 0 of a 2 x 1 grid): with atoms on
+# both ranks each calls Error::one, and when rank 1 aborts first Open MPI kills rank 0
+# before it writes the log (stock LAMMPS writes only rank 0's message there: seen once in
+# a CI run under load); an error found on rank 1 alone cannot reach the log in any LAMMPS
+BAD_MASS_RANK0 = (SYSTEM.replace("create_box 1 box", "processors 2 1 1\ncreate_box 1 box")
+                  .replace("create_atoms 1 random 20 1234 NULL",
+                           "region left block 0 4 0 10 -0.5 0.5\ncreate_atoms 1 random 20 1234 left"))
+BAD_MASS_RANK0 += 'print "MARKER before the error"\nset type 1 mass -1.0\n'
 # the package's one-rank error: only rank 0 opens the restitution file
 MISSING_FILE = SYSTEM + "pair_style hard/overlap\npair_coeff * * no_such_file.restitution granular\n"
 
@@ -78,7 +86,7 @@ def batch_error(name, deck, needle, nprocs=1):
 
 batch_error("stock error, plugin not loaded", BAD_MASS, "Invalid mass")
 batch_error("stock error, plugin loaded", PREAMBLE + BAD_MASS, "Invalid mass")
-batch_error("stock error, plugin loaded", PREAMBLE + BAD_MASS, "Invalid mass", nprocs=2)
+batch_error("stock error on rank 0, plugin loaded", PREAMBLE + BAD_MASS_RANK0, "Invalid mass", nprocs=2)
 batch_error("package error on rank 0", PREAMBLE + MISSING_FILE,
             "Cannot open hard/overlap restitution file no_such_file.restitution", nprocs=2)
 
