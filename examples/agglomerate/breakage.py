@@ -33,7 +33,7 @@ import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import sweep  # noqa: E402  (re-executes under /usr/bin/python3 if numpy & co. are missing)
-from sweep import np, plt  # noqa: E402
+from sweep import plt  # noqa: E402
 
 # the paper's Table 3 (St_def 0.013): minutes, E, m_a/m_a0, unbroken of 10
 EXPERIMENT_TABLE3 = [(1, 1.11, 1.11, 10), (2, 1.17, 1.11, 10), (3, 1.16, 1.06, 10), (4, 1.18, 1.09, 10),
@@ -48,7 +48,7 @@ SEEDS = [20011, 31337, 777, 4242, 1009, 2718, 3141, 5555, 8080, 9973]
 BROKEN_BELOW = 0.9        # the experiments' rule
 
 # columns of agg.fragments.dat (fix ave/time: step, then the deck's values)
-T, COUNT, MASS, SINGLES, BROKEN, ATOMS, ELONGATION = 1, 2, 3, 4, 5, 6, 7
+MASS, ELONGATION = 3, 7    # (1: strain, as sweep.at reads it)
 
 
 def cases(args):
@@ -62,8 +62,8 @@ def cases(args):
 
 def state_at(rows, t):
     """(broken, E of the largest piece, its m_a/m_a0) at the fragment row nearest to t."""
-    row = rows[np.argmin(np.abs(rows[:, T] - t))]
-    return row[MASS] < BROKEN_BELOW, row[ELONGATION], row[MASS]
+    mass = sweep.at(rows, t, MASS)
+    return mass < BROKEN_BELOW, sweep.at(rows, t, ELONGATION), mass
 
 
 def summary(states):

@@ -192,7 +192,9 @@ void ContactSolver::apgd_begin(const double *dvx, double *dvy, int nall, const d
   yimp_.resize(coupled_.size());
   xnew_.resize(coupled_.size());
   hot_.resize(coupled_.size());
-  // what the iterations read of each coupled pair, contiguous and in their order
+  touched_.clear();
+  // what the iterations read of each coupled pair, contiguous and in their order, and
+  // the pairs' particles, each once (apgd_advance copies their increments)
   for (std::size_t q = 0; q < coupled_.size(); ++q) {
     const Contact &c = contacts_[coupled_[q]];
     Hot &h = hot_[q];
@@ -205,15 +207,11 @@ void ContactSolver::apgd_begin(const double *dvx, double *dvy, int nall, const d
     h.inv_j = inv_mass[c.j];
     h.impulse = c.impulse;
     yimp_[q] = c.impulse;
+    touched_.push_back(c.i);
+    touched_.push_back(c.j);
   }
   for (int d = 0; d < 3 * nall; ++d) dvy[d] = dvx[d];
   theta_ = 1.0;
-  // the particles of the coupled pairs, each once: apgd_advance copies their increments
-  touched_.clear();
-  for (int k : coupled_) {
-    touched_.push_back(contacts_[k].i);
-    touched_.push_back(contacts_[k].j);
-  }
   std::sort(touched_.begin(), touched_.end());
   touched_.erase(std::unique(touched_.begin(), touched_.end()), touched_.end());
 }
