@@ -114,7 +114,9 @@ void FaultWatch::end_step(const char *style, double max_overlap, bool converged,
   MPI_Allreduce(mine, all, 2, MPI_DOUBLE, MPI_MAX, world);
   tagint ids[2];
   double value;
+  last_deepest = all[0] > 0.0 ? all[0] : 0.0;
   if (max_overlap > 0.0 && all[0] > max_overlap) {
+    ++deep_steps;
     if (overlap_warnings < WARN_LIMIT) {
       double at[3] = {deep_at[0], deep_at[1], deep_at[2]};
       largest(deepest, deep_pair, value, ids, at);
@@ -124,7 +126,7 @@ void FaultWatch::end_step(const char *style, double max_overlap, bool converged,
                        "distance at ({:.6g}, {:.6g}, {:.6g}) on step {} (maxoverlap {}){}", style, ids[0],
                        ids[1], value, at[0], at[1], at[2], update->ntimestep, max_overlap,
                        overlap_warnings == WARN_LIMIT ? "; further such warnings of this run "
-                       "are suppressed" : "");
+                       "are only counted (compute pair hard/overlap, element 6)" : "");
     }
   }
   if (!converged) {

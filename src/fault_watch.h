@@ -6,7 +6,8 @@
    fraction of its contact distance, and a step whose contact solve ran out of sweeps, are
    warnings (the run may recover, and the counts stay in compute pair's outputs). Each
    warning names the atoms and the step; after WARN_LIMIT warnings of a kind in one run the
-   rest are suppressed (unconverged steps stay counted in compute pair's outputs).
+   rest are suppressed (steps with a deep overlap and unconverged steps stay counted in
+   compute pair's outputs).
 ------------------------------------------------------------------------- */
 
 #ifndef WETAGG_FAULT_WATCH_H
@@ -52,6 +53,12 @@ class FaultWatch : protected Pointers {
   // Collective: warns (rank 0) about an overlap beyond max_overlap and an unconverged solve
   // (reference: the step's fastest approach speed, for the relative size of the miss).
   void end_step(const char *style, double max_overlap, bool converged, double fastest, int sweeps);
+
+  // Steps so far (kept across runs and in restart files by the pair style) in which some
+  // pair overlapped beyond max_overlap, and the deepest overlap of the last step (global,
+  // 0 if none): warnings stop after WARN_LIMIT, these keep counting.
+  bigint deep_steps = 0;
+  double last_deepest = 0.0;
 
  private:
   // the rank with the largest value shares it with its two atom IDs

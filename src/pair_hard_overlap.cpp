@@ -33,7 +33,7 @@
 
 using namespace LAMMPS_NS;
 
-enum { NCOLL = 0, NFRESH, OVERLAP_SUM, NSWEEPS, NUNCONVERGED, NEXTRA };
+enum { NCOLL = 0, NFRESH, OVERLAP_SUM, NSWEEPS, NUNCONVERGED, NDEEP, DEEPEST, NEXTRA };
 
 PairHardOverlap::PairHardOverlap(LAMMPS *lmp) :
     Pair(lmp), restitution(nullptr), drag_groupbits(0), rule(RULE_CONTACT), max_sweeps(100), tolerance(1e-6), comm_mode(COMM_COUNTS),
@@ -45,7 +45,8 @@ PairHardOverlap::PairHardOverlap(LAMMPS *lmp) :
   restartinfo = 1;
   writedata = 1;    // 'Pair Coeffs' (I I e) or with 'write_data ... pair ij' 'PairIJ Coeffs'
   no_virial_fdotr_compute = 1;    // virial is tallied pair by pair from the impulses
-  nextra = NEXTRA;    // compute pair: collisions, fresh contacts, overlap sum, sweeps, unconverged
+  nextra = NEXTRA;    // compute pair: collisions, fresh contacts, overlap sum, sweeps, unconverged,
+                      // steps with a deep overlap, deepest overlap
   pvector = new double[nextra];
   for (int k = 0; k < nextra; ++k) pvector[k] = 0.0;
 }
@@ -397,6 +398,8 @@ void PairHardOverlap::compute(int eflag, int vflag)
   // summed over ranks by compute pair, so only rank 0 reports the (global) counts
   pvector[NSWEEPS] = comm->me == 0 ? sweeps_done : 0.0;
   pvector[NUNCONVERGED] = comm->me == 0 ? static_cast<double>(unconverged_steps) : 0.0;
+  pvector[NDEEP] = comm->me == 0 ? static_cast<double>(faults.deep_steps) : 0.0;
+  pvector[DEEPEST] = comm->me == 0 ? faults.last_deepest : 0.0;
   last_solve_step = update->ntimestep;
 }
 
@@ -414,6 +417,7 @@ bool PairHardOverlap::already_solved()
   solver.clear();
   for (int k = 0; k < nextra; ++k) pvector[k] = 0.0;
   pvector[NUNCONVERGED] = comm->me == 0 ? static_cast<double>(unconverged_steps) : 0.0;
+  pvector[NDEEP] = comm->me == 0 ? static_cast<double>(faults.deep_steps) : 0.0;
   return true;
 }
 
@@ -524,19 +528,20 @@ void PairHardOverlap::unpack_forward_comm(int n, int first, double *buf)
    Restart data (written by rank 0). Format 2 begins with a negative marker, which a file
    of format 1 (no marker: it began with setflag[1][1], 0 or 1) cannot hold:
      int RESTART_MARKER, int version, bigint unconverged_steps, cascades, last_solve_step,
-     then for each I <= J: int setflag, double e if set
+     (format 3:) bigint steps with a deep overlap, then for each I <= J: int setflag,
+     double e if set. Formats 1 and 2 are still read (the deep-overlap count starts at 0).
    The settings of pair_style are not stored (give pair_style again to change them).
 ------------------------------------------------------------------------- */
 
 static constexpr int RESTART_MARKER = -20210929;
-static constexpr int RESTART_VERSION = 2;
+static constexpr int RESTART_VERSION = 3;
 
 void PairHardOverlap::write_restart(FILE *fp)
 {
   const int head[2] = {RESTART_MARKER, RESTART_VERSION};
   fwrite(head, sizeof(int), 2, fp);
-  const bigint counters[3] = {unconverged_steps, cascades, last_solve_step};
-  fwrite(counters, sizeof(bigint), 3, fp);
+  const bigint counters[4] = {unconverged_steps, cascades, last_solve_step, faults.deep_steps};
+  fwrite(counters, sizeof(bigint), 4, fp);
   for (int i = 1; i <= atom->ntypes; ++i)
     for (int j = i; j <= atom->ntypes; ++j) {
       fwrite(&setflag[i][j], sizeof(int), 1, fp);
@@ -554,16 +559,18 @@ void PairHardOverlap::read_restart(FILE *fp)
   if (first == RESTART_MARKER) {
     if (me == 0) utils::sfread(FLERR, &version, sizeof(int), 1, fp, nullptr, error);
     MPI_Bcast(&version, 1, MPI_INT, 0, world);
-    if (version != RESTART_VERSION)
+    if (version != 2 && version != RESTART_VERSION)
       error->all(FLERR, "Pair style hard/overlap: restart data of format {} (this WETAGG reads "
-                 "formats 1 and {}): the file was written by another WETAGG version", version,
+                 "formats 1 to {}): the file was written by another WETAGG version", version,
                  RESTART_VERSION);
-    bigint counters[3] = {0, 0, -1};
-    if (me == 0) utils::sfread(FLERR, counters, sizeof(bigint), 3, fp, nullptr, error);
-    MPI_Bcast(counters, 3, MPI_LMP_BIGINT, 0, world);
+    const int ncounters = version == 2 ? 3 : 4;
+    bigint counters[4] = {0, 0, -1, 0};
+    if (me == 0) utils::sfread(FLERR, counters, sizeof(bigint), ncounters, fp, nullptr, error);
+    MPI_Bcast(counters, 4, MPI_LMP_BIGINT, 0, world);
     unconverged_steps = counters[0];
     cascades = counters[1];
     last_solve_step = counters[2];
+    faults.deep_steps = counters[3];
   } else if (first != 0 && first != 1) {
     error->all(FLERR, "Pair style hard/overlap: restart data begins with {}, neither a format "
                "marker nor a setflag: not a hard/overlap restart", first);
@@ -571,6 +578,7 @@ void PairHardOverlap::read_restart(FILE *fp)
   // format 1 (no counters): the count of unconverged steps starts from zero, and the
   // first run's setup solves once more, as it did when the file was written
   pvector[NUNCONVERGED] = me == 0 ? static_cast<double>(unconverged_steps) : 0.0;
+  pvector[NDEEP] = me == 0 ? static_cast<double>(faults.deep_steps) : 0.0;
   for (int i = 1; i <= atom->ntypes; ++i)
     for (int j = i; j <= atom->ntypes; ++j) {
       if (first == RESTART_MARKER || i > 1 || j > 1) {

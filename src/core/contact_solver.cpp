@@ -278,14 +278,20 @@ void ContactSolver::apgd_advance(double restart_sum, double *dvx, double *dvy, i
   }
 }
 
-void ContactSolver::displacements(double *dx, const double *inv_mass, int nowned) const
+void ContactSolver::displacements(double *dx, const double *inv_mass, int nowned)
 {
+  held_.assign(static_cast<size_t>(nowned), 0);
+  for (const Contact &c : contacts_) {
+    if (c.since > 0.0 || c.impulse <= 0.0) continue;
+    if (c.i < nowned) held_[c.i] = 1;
+    if (c.j < nowned) held_[c.j] = 1;
+  }
   for (const Contact &c : contacts_) {
     if (c.since <= 0.0 || c.impulse <= 0.0) continue;
     for (int d = 0; d < 3; ++d) {
       const double p = c.impulse * c.n[d] * c.since;
-      if (c.i < nowned) dx[3 * c.i + d] += p * inv_mass[c.i];
-      if (c.j < nowned) dx[3 * c.j + d] -= p * inv_mass[c.j];
+      if (c.i < nowned && !held_[c.i]) dx[3 * c.i + d] += p * inv_mass[c.i];
+      if (c.j < nowned && !held_[c.j]) dx[3 * c.j + d] -= p * inv_mass[c.j];
     }
   }
 }

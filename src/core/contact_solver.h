@@ -122,8 +122,13 @@ class ContactSolver {
   // Position corrections that make each fresh collision act at its moment of contact:
   // the velocity change of pair k has acted for its time 'since', so particle i moves
   // by P_k n_k since_k / m_i (exact for a binary collision with straight-line motion).
-  // Added to dx (3 per particle) for indices < nowned.
-  void displacements(double *dx, const double *inv_mass, int nowned) const;
+  // Added to dx (3 per particle) for indices < nowned. A particle that also took an
+  // impulse from a persistent contact (since 0: pressed against a partner it already
+  // overlapped) is not in free flight after its fresh collision and is not moved: the
+  // correction would push it into that partner by up to the fresh overlap every step,
+  // which the persistent impulse (acting at the end of the step) does not undo, so such
+  // pairs would sink into each other step after step.
+  void displacements(double *dx, const double *inv_mass, int nowned);
 
  private:
   double normal_velocity(const Contact &c, const double *const *v, const double *dv) const;
@@ -136,6 +141,7 @@ class ContactSolver {
   std::vector<double> change_;      // impulse changes of one sweep
   std::vector<double> yimp_, xnew_;  // extrapolated and projected impulses (APGD)
   std::vector<int> touched_;        // particles of the coupled pairs, sorted, each once (APGD)
+  std::vector<char> held_;          // owned particles with a persistent impulse (displacements)
   struct Hot {                      // a coupled pair as the APGD iterations read it
     int i, j;
     double n[3], wmu, target, inv_i, inv_j, impulse;

@@ -67,6 +67,40 @@ c.check(rc == 0 and "of their contact distance" not in out, "maxoverlap 0.8: no 
 rc, out, _ = run(box_deck(two, style="maxoverlap none"))
 c.check(rc == 0 and "of their contact distance" not in out, "maxoverlap none: no warning")
 
+# 2b. the same pair, separating slowly, stays beyond maxoverlap for the whole run: after 10
+# warnings compute pair keeps counting the steps (element 6, the setup solve included) and
+# gives the last step's deepest overlap (element 7); a restart carries the count on
+counted = """compute coll all pair hard/overlap
+thermo_style custom step c_coll[6] c_coll[7]
+thermo_modify norm no
+thermo 1"""
+for np_ in (1, 2):
+    rc, out, wd = run_lmp(box_deck(two, extra=counted, run_="run 15\nwrite_restart deep.restart"), nprocs=np_,
+                          timeout=300)
+    rows = [r.split() for r in out.splitlines() if re.match(r"\s+15\s+\S+\s+\S+\s*$", r)]
+    nwarn = len(re.findall(r"WARNING: Pair style hard/overlap: atoms", out))
+    deep, deepest = (float(rows[-1][1]), float(rows[-1][2])) if rows else (-1, -1)
+    # two disks 0.3 apart closing at 0.2 leave at 0.1 (e = 0.5): overlap 0.7 - 0.1 x t
+    c.check(rc == 0 and nwarn == 10 and "only counted (compute pair hard/overlap, element 6)" in out and
+            deep == 16 and abs(deepest - (0.7 - 0.1 * 0.15)) < 2e-3,
+            f"a lasting deep overlap ({np_} rank(s)): {nwarn} warnings, {deep:.0f} steps counted "
+            f"(expected 16), deepest of the last step {deepest:.4f} (expected {0.7 - 0.015:.4f})")
+    more = f"""{PREAMBLE}
+read_restart deep.restart
+comm_modify vel yes
+neighbor 0.3 bin
+neigh_modify delay 0 every 1 check yes
+fix move all nve
+fix 2d all enforce2d
+{counted}
+run 5
+"""
+    rc, out, _ = run_lmp(more, nprocs=np_, workdir=wd, timeout=300)
+    rows = [r.split() for r in out.splitlines() if re.match(r"\s+20\s+\S+\s+\S+\s*$", r)]
+    deep = float(rows[-1][1]) if rows else -1
+    c.check(rc == 0 and deep == 21, f"after read_restart and 5 more steps ({np_} rank(s)): {deep:.0f} steps "
+            "counted (expected 21: the count is restored, the restart's setup does not solve again)")
+
 # 3. a dense cluster with a budget of 2 sweeps: warnings name the step, the sweeps and a pair,
 # at most 10 of them, and the count of unconverged steps keeps going in compute pair
 for np_ in (1, 2):

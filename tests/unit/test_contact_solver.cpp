@@ -134,6 +134,25 @@ TEST(ContactSolver, ContactRuleMatchesEventDrivenPositions)
   EXPECT_NEAR(o.v[0], -v0, 1e-14);
 }
 
+TEST(ContactSolver, ContactRuleDoesNotPushAParticleIntoItsPersistentPartner)
+{
+  // k at rest at 0; i at 0.9 closing on it at 0.1 (it already overlapped k when the step
+  // began: a persistent contact); j at 1.885 closing at 1 touched i during the step
+  // (1.003 apart at its start). With e = 0 the three leave together at vf = -1.1/3. j
+  // is free after its collision: it is placed where the event-driven sequence puts it
+  // (it moved at vf for 'since'). i is pressed against k: moving it by its fresh impulse
+  // times 'since' would sink it 0.0095 deeper into k (the impulse from k, acting at the
+  // end of the step, has no such correction), step after step; it stays where the drift
+  // put it, as in the published rule.
+  const double dt = 0.02, since = dt - 0.003 / 0.9, vf = -1.1 / 3.0;
+  System s{{1.0, 1.0, 1.0}, {0, 0, 0, 0.9, 0, 0, 1.885, 0, 0}, {0, 0, 0, -0.1, 0, 0, -1.0, 0, 0}};
+  resolve(s, 0.0, dt, true);
+  for (int p = 0; p < 3; ++p) EXPECT_NEAR(s.v[3 * p], vf, 1e-10);
+  EXPECT_NEAR(s.x[6], 1.885 + (vf + 1.0) * since, 1e-10);
+  EXPECT_DOUBLE_EQ(s.x[3], 0.9);
+  EXPECT_DOUBLE_EQ(s.x[0], 0.0);
+}
+
 TEST(ContactSolver, GrazingFreshPairSeparatingAtDetectionStillCollides)
 {
   // i passes j (at rest, origin) along +x with impact parameter 0.9 and is already past
