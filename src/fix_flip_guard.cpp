@@ -1,6 +1,7 @@
 #include "fix_flip_guard.h"
 
 #include "atom.h"
+#include "comm.h"
 #include "domain.h"
 #include "update.h"
 
@@ -10,16 +11,62 @@ using namespace LAMMPS_NS;
 using namespace FixConst;
 
 FixFlipGuard::FixFlipGuard(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), flip_due(false), ncrossed(0)
+    Fix(lmp, narg, arg), flip_due(false), ncrossed(0), last_dt(0.0)
 {
   force_reneighbor = 1;
   next_reneighbor = -1;
   nevery = 1;
+  restart_global = 1;
 }
 
 int FixFlipGuard::setmask()
 {
-  return POST_INTEGRATE | END_OF_STEP;
+  // PRE_EXCHANGE only for setup_pre_exchange (pre_exchange itself does nothing)
+  return POST_INTEGRATE | END_OF_STEP | PRE_EXCHANGE;
+}
+
+// before the setup's periodic remap and neighbor build, so that both see the moved atoms
+void FixFlipGuard::setup_pre_exchange()
+{
+  const double dt = update->dt;
+  if (last_dt > 0.0 && dt != last_dt && domain->triclinic && domain->deform_vremap)
+    follow_image_lag(dt - last_dt);
+  last_dt = dt;
+}
+
+// The images lag by H_rate dt (H_rate: the box matrix's rate, Voigt order in h_rate);
+// after a change of dt by 'change' they sit H_rate change further back, and an atom at
+// fractional position s moves by -H_rate change (s - 1/2): two positions one box vector
+// apart move by exactly the change of that vector's lag.
+void FixFlipGuard::follow_image_lag(double change)
+{
+  const double *r = domain->h_rate;
+  const int *mask = atom->mask;
+  double **x = atom->x;
+  double s[3];
+  for (int i = 0; i < atom->nlocal; ++i) {
+    if (!(mask[i] & domain->deform_groupbit)) continue;
+    domain->x2lamda(x[i], s);
+    for (int k = 0; k < 3; ++k) s[k] -= 0.5;
+    if (domain->dimension == 2) s[2] = 0.0;
+    x[i][0] -= change * (r[0] * s[0] + r[5] * s[1] + r[4] * s[2]);
+    x[i][1] -= change * (r[1] * s[1] + r[3] * s[2]);
+    x[i][2] -= change * r[2] * s[2];
+  }
+}
+
+void FixFlipGuard::write_restart(FILE *fp)
+{
+  if (comm->me != 0) return;
+  const double data[1] = {last_dt};
+  const int size = sizeof(data);
+  fwrite(&size, sizeof(int), 1, fp);
+  fwrite(data, sizeof(double), 1, fp);
+}
+
+void FixFlipGuard::restart(char *buf)
+{
+  last_dt = reinterpret_cast<double *>(buf)[0];
 }
 
 void FixFlipGuard::setup(int)

@@ -12,6 +12,19 @@
    with the velocity change, as the rebuild's own remap would; a rebuild follows on
    that step anyway. Newer LAMMPS remaps velocities in the flip too; then the fix finds
    nothing to do.
+
+   Time-step changes between runs. Fix deform sets the box of step n at the end of step n,
+   so during step n+1 the atoms are at t(n+1) but the periodic images still sit in the box
+   of t(n): the images lag the deformation by h_rate x dt. With a constant dt that is a
+   constant offset (a Lees-Edwards condition with a shifted time origin). When dt changes
+   between runs, the offset changes by h_rate x (dt_new - dt_old) at once, and pairs across
+   the sheared boundary jump by that much relative to each other (ly x shear rate x the
+   change of dt: up to a particle diameter while a set-point loop is still growing dt). In
+   the setup of a run with a new dt, this fix moves every atom of the deformed group by the
+   affine map of that change about the box centre, so the images and the atoms near them
+   keep their relative positions (what is left is the same affine strain, shear rate x the
+   change of dt, everywhere: a pair d apart moves by that times d). The dt of the last run
+   is kept in restart files.
 ------------------------------------------------------------------------- */
 
 #ifdef FIX_CLASS
@@ -32,15 +45,20 @@ class FixFlipGuard : public Fix {
   FixFlipGuard(class LAMMPS *, int, char **);
   int setmask() override;
   void setup(int) override;
+  void setup_pre_exchange() override;
   void post_integrate() override;
   void end_of_step() override;
+  void write_restart(FILE *) override;
+  void restart(char *) override;
 
  protected:
   bool flip_due;     // a tilt is past half a box length: fix deform flips next step
   bigint ncrossed;   // atoms moved across a boundary here
+  double last_dt;    // time step of the last run set up (0: none yet)
 
   bool tilt_past_half() const;
   void cross(int i, int dim, int direction);
+  void follow_image_lag(double change_of_dt);
 };
 
 }    // namespace LAMMPS_NS
