@@ -1,11 +1,16 @@
 #include "fix_flip_guard.h"
 
 #include "atom.h"
+#include "binder_fixes.h"
 #include "comm.h"
 #include "domain.h"
+#include "group.h"
+#include "modify.h"
 #include "update.h"
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 using namespace LAMMPS_NS;
 using namespace FixConst;
@@ -26,27 +31,59 @@ int FixFlipGuard::setmask()
 }
 
 // before the setup's periodic remap and neighbor build, so that both see the moved atoms
+// The lag is that of the last step taken: a run of 0 steps (fix deform then reports no
+// rate) changes nothing and leaves last_dt alone; a run on a box that does not deform
+// leaves no lag (last_dt 0, so the next sheared run starts without a correction).
 void FixFlipGuard::setup_pre_exchange()
 {
+  if (update->nsteps == 0) return;
   const double dt = update->dt;
-  if (last_dt > 0.0 && dt != last_dt && domain->triclinic && domain->deform_vremap)
-    follow_image_lag(dt - last_dt);
-  last_dt = dt;
+  const double *r = domain->h_rate;
+  const bool sheared = domain->triclinic && domain->deform_vremap &&
+      (r[0] != 0.0 || r[1] != 0.0 || r[2] != 0.0 || r[3] != 0.0 || r[4] != 0.0 || r[5] != 0.0);
+  if (sheared && last_dt > 0.0 && dt != last_dt) follow_image_lag(dt - last_dt);
+  last_dt = sheared ? dt : 0.0;
 }
 
 // The images lag by H_rate dt (H_rate: the box matrix's rate, Voigt order in h_rate);
 // after a change of dt by 'change' they sit H_rate change further back, and an atom at
 // fractional position s moves by -H_rate change (s - 1/2): two positions one box vector
-// apart move by exactly the change of that vector's lag.
+// apart move by exactly the change of that vector's lag. That map is a small shear of the
+// whole flow; particles held by a binder move as a body instead (the map at their group's
+// centre of mass, plus the change of lag of the image each one sits in), so that the
+// correction does not deform an agglomerate.
 void FixFlipGuard::follow_image_lag(double change)
 {
-  const double *r = domain->h_rate;
+  // the binder groups' unwrapped centres of mass
+  std::vector<int> bodies;
+  for (int f = 0; f < modify->nfix; ++f)
+    if (wetagg::is_binder_fix(modify->fix[f]) &&
+        std::find(bodies.begin(), bodies.end(), modify->fix[f]->igroup) == bodies.end())
+      bodies.push_back(modify->fix[f]->igroup);
+  std::vector<double> centre(3 * bodies.size(), 0.0);
+  for (size_t b = 0; b < bodies.size(); ++b) {
+    const double mass = group->mass(bodies[b]);
+    if (mass > 0.0) group->xcm(bodies[b], mass, &centre[3 * b]);
+  }
+
+  const double *r = domain->h_rate, *hi = domain->h_inv;
   const int *mask = atom->mask;
+  const imageint *image = atom->image;
   double **x = atom->x;
-  double s[3];
+  double s[3], u[3];
   for (int i = 0; i < atom->nlocal; ++i) {
     if (!(mask[i] & domain->deform_groupbit)) continue;
     domain->x2lamda(x[i], s);
+    for (size_t b = 0; b < bodies.size(); ++b) {
+      if (!(mask[i] & group->bitmask[bodies[b]])) continue;
+      // the fractional offset from the body's centre is not mapped
+      domain->unmap(x[i], image[i], u);
+      const double d[3] = {u[0] - centre[3 * b], u[1] - centre[3 * b + 1], u[2] - centre[3 * b + 2]};
+      s[0] -= hi[0] * d[0] + hi[5] * d[1] + hi[4] * d[2];
+      s[1] -= hi[1] * d[1] + hi[3] * d[2];
+      s[2] -= hi[2] * d[2];
+      break;
+    }
     for (int k = 0; k < 3; ++k) s[k] -= 0.5;
     if (domain->dimension == 2) s[2] = 0.0;
     x[i][0] -= change * (r[0] * s[0] + r[5] * s[1] + r[4] * s[2]);

@@ -23,7 +23,9 @@
    the setup of a run with a new dt, this fix moves every atom of the deformed group by the
    affine map of that change about the box centre, so the images and the atoms near them
    keep their relative positions (what is left is the same affine strain, shear rate x the
-   change of dt, everywhere: a pair d apart moves by that times d). The dt of the last run
+   change of dt, everywhere: a pair d apart moves by that times d). Particles held by a
+   binder (fix binder/stokes, binder/bridges) move as a body, by the map at their group's
+   centre of mass: the correction must not shear an agglomerate. The dt of the last run
    is kept in restart files.
 ------------------------------------------------------------------------- */
 

@@ -12,6 +12,7 @@
 #include "pair_hard_overlap.h"
 
 #include "atom.h"
+#include "binder_fixes.h"
 #include "comm.h"
 #include "core/binder_separation.h"
 #include "core/hard_collision.h"
@@ -220,8 +221,7 @@ void PairHardOverlap::init_style()
   // binder/bridges, do not fly free after a collision
   drag_groupbits = 0;
   for (int f = 0; f < modify->nfix; ++f)
-    if (strcmp(modify->fix[f]->style, "binder/stokes") == 0 ||
-        strcmp(modify->fix[f]->style, "binder/bridges") == 0)
+    if (wetagg::is_binder_fix(modify->fix[f]))
       drag_groupbits |= modify->fix[f]->groupbit;
 
   if (separation > 0.0 && !drag_groupbits)

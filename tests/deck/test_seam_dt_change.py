@@ -33,12 +33,13 @@ thermo_style custom step c_coll[1] c_coll[7]
 thermo_modify norm no format float %.15g
 thermo 1
 """
-body = f"""units lj
+BOX = f"""units lj
 dimension 2
 atom_style sphere
 boundary p p p
 region box prism 0 {L} 0 {L} -0.5 0.5 0 0 0
-create_box 1 box
+"""
+body = BOX + f"""create_box 1 box
 create_atoms 1 single {XA0} {YA} 0.0
 create_atoms 1 single {XB0} {YB} 0.0
 set type 1 diameter 1.0
@@ -108,4 +109,72 @@ got, _ = seen(out2)
 worst = max(abs(got.get(s, -1.0) - fixed[s]) for s in range(N1 + 1, N1 + N2 + 1)) if rc1 == rc2 == 0 else float("inf")
 c.check(rc1 == 0 and rc2 == 0 and worst < 1e-9,
         f"run, write_restart, read_restart, run with the new dt: same corrected images (worst {worst:.1e})")
+
+# particles held by a binder move as a body: a 2 x 2 cluster of touching disks under fix
+# binder/stokes, off the box centre, keeps its shape to round-off through the dt change,
+# and its centre of mass moves by the map at the centre; a free disk by the map at its
+# own position (positions read at the end of the first run and after one step of the
+# next; a 'run 0' in between, as the Table 2 deck's snapshots do, must not use up the
+# change: fix deform reports no rate in a run of no steps)
+cluster = BOX + f"""create_box 2 box
+create_atoms 1 single 3.0 3.0 0.0
+create_atoms 2 single 12.0 15.0 0.0
+create_atoms 2 single 13.0 15.0 0.0
+create_atoms 2 single 12.0 16.0 0.0
+create_atoms 2 single 13.0 16.0 0.0
+set group all diameter 1.0
+set group all mass 1.0
+group gran type 1
+group agg type 2
+velocity gran set {RATE * 3.0} 0.0 0.0
+velocity agg set {RATE * 15.5} 0.0 0.0
+pair_style hard/overlap
+pair_coeff * * 0.5
+comm_modify vel yes
+neighbor 0.5 bin
+neigh_modify delay 0 every 1 check yes
+fix move gran nve
+fix drag agg binder/stokes tau 0.05
+fix shear all deform 1 xy erate {RATE} remap v
+fix 2d all enforce2d
+timestep {DT1}
+run {N1}
+write_dump all custom before.txt id x y modify sort id format float %.17g
+timestep {DT2}
+run 0
+run 1
+write_dump all custom after.txt id x y modify sort id format float %.17g
+"""
+
+
+def positions(path):
+    with open(path) as fh:
+        lines = fh.read().splitlines()
+    start = lines.index(next(l for l in lines if l.startswith("ITEM: ATOMS"))) + 1
+    return {int(w[0]): (float(w[1]), float(w[2])) for w in (l.split() for l in lines[start:])}
+
+
+for np_ in (1, 2):
+    rc, out, wd = run_lmp(PREAMBLE + cluster, nprocs=np_, timeout=300)
+    if rc != 0:
+        print(out[-2000:])
+        c.check(False, f"binder-held cluster through a dt change ({np_} rank(s)): run failed ({rc})")
+        continue
+    before, after = positions(os.path.join(wd, "before.txt")), positions(os.path.join(wd, "after.txt"))
+    members = (2, 3, 4, 5)
+    shape = max(abs(math.dist(before[i], before[j]) - math.dist(after[i], after[j]))
+                for i in members for j in members if i < j)
+    com_b = [sum(before[i][k] for i in members) / 4 for k in (0, 1)]
+    com_a = [sum(after[i][k] for i in members) / 4 for k in (0, 1)]
+    change = DT2 - DT1
+    # one step of dt 0.02 after the map: the free disk drifts at its velocity, the cluster
+    # (its drag already relaxed) at the streaming velocity of its centre
+    want_com = com_b[0] - change * HR * (com_b[1] / L - 0.5) + RATE * 15.5 * DT2
+    want_free = before[1][0] - change * HR * (before[1][1] / L - 0.5) + RATE * 3.0 * DT2
+    moved = com_a[0] - com_b[0]
+    c.check(shape < 1e-12 and abs(com_a[0] - want_com) < 1e-12 and abs(com_a[1] - com_b[1]) < 1e-14 and
+            abs(after[1][0] - want_free) < 1e-12,
+            f"binder-held cluster through the dt change ({np_} rank(s)): shape kept to {shape:.1e}, centre moved "
+            f"by {moved:+.6f} (map at the centre plus one step: {want_com - com_b[0]:+.6f}), free disk by "
+            f"{after[1][0] - before[1][0]:+.6f} (map plus one step: {want_free - before[1][0]:+.6f})")
 c.finish()

@@ -33,14 +33,17 @@ from wetagg_testlib import SOURCE, Checks, run_lmp  # noqa: E402
 T, E, ORIENT, ROT_CCW, ASPECT, GYR_ORIENT = 1, 2, 3, 4, 6, 10
 
 
-def run_case(st, strain, f, seed):
+def run_case(st, strain, f, seed, prefix="agg", extra=None):
+    """Runs the Table 2 deck (extra: more deck variables) in ./PREFIX_St.._f.._s..; returns
+    the rows of its shape file."""
     with open(os.path.join(SOURCE, "examples", "agglomerate", "in.agglomerate")) as fh:
         deck = fh.read()
-    tag = f"agg_St{st}_f{f}_s{seed}"
+    tag = f"{prefix}_St{st}_f{f}_s{seed}"
     wd = os.path.join(os.getcwd(), tag)
     os.makedirs(wd, exist_ok=True)
-    rc, out, _ = run_lmp(deck, variables={"St": st, "strain": strain, "seed": seed, "f": f, "out": tag},
-                         workdir=wd, timeout=3000)
+    variables = {"St": st, "strain": strain, "seed": seed, "f": f, "out": tag}
+    variables.update(extra or {})
+    rc, out, _ = run_lmp(deck, variables=variables, workdir=wd, timeout=3000)
     if rc != 0:
         print(out[-3000:])
         raise RuntimeError(f"{tag} failed with exit code {rc}")
