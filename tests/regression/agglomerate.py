@@ -10,13 +10,13 @@ Runs examples/agglomerate (one seed) at St_def = 0.018 for 150 strain units, at 
   - E(t) does not depend on the time step: f = 0.01 and 0.02 agree within 0.01 at strain
     25, 50, 75, 100 (0.01 in E is a quarter of a particle diameter in the major axis);
   - the deformation grows with St_def: the gyration aspect ratio at strain 100 exceeds
-    that at St 0.018 by at least 0.03 (measured 0.066 on the development machine, seed 20011;
-    0.091 over 3 seeds);
+    that at St 0.018 by at least 0.03 (measured 0.084 on the development machine, seed 20011;
+    0.082 over 3 seeds);
 
   reported only (MISSED by this implementation, see doc/validation.md):
   - St 0.018: mean orientation of the major axis 30-60 degrees (paper: about 45);
   - E(100) at St 0.18 clearly above E(100) at St 0.018 (paper: Fig. 5, Fig. 8); above it
-    here, by 0.019 (seed 20011; 0.015 over 3 seeds), which is not clearly.
+    here, by 0.023 (seed 20011; 0.009 over 3 seeds), which is not clearly.
 
   python3 tests/regression/agglomerate.py [--seed 20011] [--jobs 2]
 """
