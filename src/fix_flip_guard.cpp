@@ -5,6 +5,7 @@
 #include "comm.h"
 #include "domain.h"
 #include "group.h"
+#include "lees_edwards.h"
 #include "modify.h"
 #include "update.h"
 
@@ -30,9 +31,9 @@ int FixFlipGuard::setmask()
   return POST_INTEGRATE | END_OF_STEP | PRE_EXCHANGE;
 }
 
-// before the setup's periodic remap and neighbor build, so that both see the moved atoms
-// The lag is that of the last step taken: a run of 0 steps (fix deform then reports no
-// rate) changes nothing and leaves last_dt alone; a run on a box that does not deform
+// In the setup, before its periodic remap and neighbor build, so that both see the moved
+// atoms. The lag is that of the last step taken: a run of 0 steps (fix deform then reports
+// no rate) changes nothing and leaves last_dt alone; a run on a box that does not deform
 // leaves no lag (last_dt 0, so the next sheared run starts without a correction).
 void FixFlipGuard::setup_pre_exchange()
 {
@@ -66,11 +67,11 @@ void FixFlipGuard::follow_image_lag(double change)
     if (mass > 0.0) group->xcm(bodies[b], mass, &centre[3 * b]);
   }
 
-  const double *r = domain->h_rate, *hi = domain->h_inv;
+  const double *r = domain->h_rate;
   const int *mask = atom->mask;
   const imageint *image = atom->image;
   double **x = atom->x;
-  double s[3], u[3];
+  double s[3], u[3], offset[3];
   for (int i = 0; i < atom->nlocal; ++i) {
     if (!(mask[i] & domain->deform_groupbit)) continue;
     domain->x2lamda(x[i], s);
@@ -79,9 +80,8 @@ void FixFlipGuard::follow_image_lag(double change)
       // the fractional offset from the body's centre is not mapped
       domain->unmap(x[i], image[i], u);
       const double d[3] = {u[0] - centre[3 * b], u[1] - centre[3 * b + 1], u[2] - centre[3 * b + 2]};
-      s[0] -= hi[0] * d[0] + hi[5] * d[1] + hi[4] * d[2];
-      s[1] -= hi[1] * d[1] + hi[3] * d[2];
-      s[2] -= hi[2] * d[2];
+      wetagg::fractional_displacement(domain, d, offset);
+      for (int k = 0; k < 3; ++k) s[k] -= offset[k];
       break;
     }
     for (int k = 0; k < 3; ++k) s[k] -= 0.5;

@@ -37,17 +37,25 @@ inline void image_velocity_offset(const LAMMPS_NS::Domain *domain, LAMMPS_NS::im
   dv[2] = zbox * r[2];
 }
 
+// a displacement d in box vectors (fractions of the box edges; h_inv, Voigt order)
+inline void fractional_displacement(const LAMMPS_NS::Domain *domain, const double *d, double *frac)
+{
+  const double *hi = domain->h_inv;
+  frac[0] = hi[0] * d[0] + hi[5] * d[1] + hi[4] * d[2];
+  frac[1] = hi[1] * d[1] + hi[3] * d[2];
+  frac[2] = hi[2] * d[2];
+}
+
 // image flags that put atom position x (in the box) at the periodic image nearest to ref
 // (an unwrapped point) in box coordinates: used when an atom joins a cluster that is
 // tracked in unwrapped coordinates
 inline LAMMPS_NS::imageint image_nearest(const LAMMPS_NS::Domain *domain, const double *x,
                                          const double *ref)
 {
-  // the displacement ref - x in box vectors (h_inv, Voigt order), rounded per periodic axis
+  // the displacement ref - x in box vectors, rounded per periodic axis
   const double d[3] = {ref[0] - x[0], ref[1] - x[1], ref[2] - x[2]};
-  const double *hi = domain->h_inv;
-  const double frac[3] = {hi[0] * d[0] + hi[5] * d[1] + hi[4] * d[2], hi[1] * d[1] + hi[3] * d[2],
-                          hi[2] * d[2]};
+  double frac[3];
+  fractional_displacement(domain, d, frac);
   const int periodic[3] = {domain->xperiodic, domain->yperiodic, domain->zperiodic};
   LAMMPS_NS::imageint n[3];
   for (int k = 0; k < 3; ++k)

@@ -397,8 +397,7 @@ void PairHardOverlap::compute(int eflag, int vflag)
   pvector[OVERLAP_SUM] = last_step.overlap_sum;
   // summed over ranks by compute pair, so only rank 0 reports the (global) counts
   pvector[NSWEEPS] = comm->me == 0 ? sweeps_done : 0.0;
-  pvector[NUNCONVERGED] = comm->me == 0 ? static_cast<double>(unconverged_steps) : 0.0;
-  pvector[NDEEP] = comm->me == 0 ? static_cast<double>(faults.deep_steps) : 0.0;
+  report_run_counts();
   pvector[DEEPEST] = comm->me == 0 ? faults.last_deepest : 0.0;
   last_solve_step = update->ntimestep;
 }
@@ -408,17 +407,26 @@ void PairHardOverlap::compute(int eflag, int vflag)
 // that solve left the configuration as the next drift needs it. Solving again would act
 // on the pairs the tolerance left slightly approaching, which an uninterrupted run meets
 // only after the drift, so a split run would part from the uninterrupted one. The values
-// of compute pair are then those of an empty step (with the count of unconverged steps),
-// as the setup pass has always reported; there is no collisional stress at that instant.
+// of compute pair are then those of an empty step (with the counts kept since the style
+// was defined), as the setup pass has always reported; there is no collisional stress at
+// that instant.
 bool PairHardOverlap::already_solved()
 {
   if (!update->setupflag || last_solve_step != update->ntimestep) return false;
   last_step = wetagg::OverlapStats();
   solver.clear();
   for (int k = 0; k < nextra; ++k) pvector[k] = 0.0;
-  pvector[NUNCONVERGED] = comm->me == 0 ? static_cast<double>(unconverged_steps) : 0.0;
-  pvector[NDEEP] = comm->me == 0 ? static_cast<double>(faults.deep_steps) : 0.0;
+  report_run_counts();
   return true;
+}
+
+// The counts kept since the style was defined (compute pair elements 5 and 6): global, so
+// only rank 0 reports them (compute pair sums its vector over the ranks).
+void PairHardOverlap::report_run_counts()
+{
+  const bool me0 = comm->me == 0;
+  pvector[NUNCONVERGED] = me0 ? static_cast<double>(unconverged_steps) : 0.0;
+  pvector[NDEEP] = me0 ? static_cast<double>(faults.deep_steps) : 0.0;
 }
 
 // One solve: coupling sums (shared with ghosts) set the relaxation; a first Jacobi sweep
@@ -577,8 +585,7 @@ void PairHardOverlap::read_restart(FILE *fp)
   }
   // format 1 (no counters): the count of unconverged steps starts from zero, and the
   // first run's setup solves once more, as it did when the file was written
-  pvector[NUNCONVERGED] = me == 0 ? static_cast<double>(unconverged_steps) : 0.0;
-  pvector[NDEEP] = me == 0 ? static_cast<double>(faults.deep_steps) : 0.0;
+  report_run_counts();
   for (int i = 1; i <= atom->ntypes; ++i)
     for (int j = i; j <= atom->ntypes; ++j) {
       if (first == RESTART_MARKER || i > 1 || j > 1) {
