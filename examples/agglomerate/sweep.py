@@ -32,7 +32,8 @@ Stokes-drag model runs) and names the case directories and outputs after it.
 
 Once every case of the grid is finished it writes DIR/fig8.png (E against St_def at each
 strain for d_a = 0.20), DIR/fig8_sizes.png (the same for every size), DIR/fig9.png (E at the
-last strain for every size, with the two-line fits), and DIR/tables.md (also printed): mean
+last strain for every size, with the two-line fits), DIR/results.csv (one line per case: E and
+the gyration aspect ratio at each strain, rotations, wall time) and DIR/tables.md (also printed): mean
 +- standard error over the seeds of E and of the gyration aspect ratio at each strain and
 St_def per size (min-max instead where fewer than 3 seeds), and St* per size and strain:
 the break point of a continuous two-line fit of log(E - 1) against log St_def, with its
@@ -729,8 +730,30 @@ def analyse(cases, args):
     table = os.path.join(args.outdir, f"tables{suffix}.md")
     with open(table, "w") as fh:
         fh.write("\n".join(md) + "\n")
+    results = write_results(cases, args, times, suffix)
     print("\n".join(md))
-    print(f"wrote {fig8}, {fig8s}, {fig9} and {table}")
+    print(f"wrote {fig8}, {fig8s}, {fig9}, {table} and {results}")
+
+
+def write_results(cases, args, times, suffix):
+    """DIR/results[_MODEL].csv: one line per case (E and gyration aspect ratio at each of the
+    strains, rotations and wall time), small enough to keep with the documentation and to
+    redraw the figures from (compare_models.py reads it) without the case directories."""
+    path = os.path.join(args.outdir, f"results{suffix}.csv")
+    head = (["model", "St_def", "d_a", "d_a_over_d_p", "seed"] + [f"E_{t:g}" for t in times]
+            + [f"aspect_{t:g}" for t in times] + ["rotations", "wall_s"])
+    with open(path, "w") as fh:
+        fh.write(",".join(head) + "\n")
+        for case in cases:
+            wd = os.path.join(args.outdir, case.name)
+            rows = read_shape(os.path.join(wd, "agg.shape.dat"))
+            wall = recorded_wall(wd)
+            values = ([case.model or "rigid", f"{case.st:g}", f"{case.da:g}", f"{ratio(case.da):.2f}",
+                       str(case.seed)] + [f"{at(rows, t, 2):.5f}" for t in times]
+                      + [f"{at(rows, t, 6):.5f}" for t in times]
+                      + [f"{rows[-1, 4]:.4f}", f"{wall:.1f}" if wall is not None else ""])
+            fh.write(",".join(values) + "\n")
+    return path
 
 
 # ----------------------------------------------------------------------------- main

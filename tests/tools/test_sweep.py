@@ -1,5 +1,6 @@
 """examples/agglomerate/sweep.py on a tiny grid (2 St_def x d_a 0.10 x 2 seeds, 2 strain
-units per run): it runs every case and writes the figures and tables; run again, it reruns
+units per run): it runs every case and writes the figures, tables and results.csv (which
+compare_models.py reads); run again, it reruns
 nothing; a second sweep on a directory in use is refused; --model reaches the deck as
 -var binder; after a SIGINT to the sweep once its first case has finished, it stops its
 LAMMPS child, keeps the finished case, and the next invocation runs only the unfinished
@@ -97,6 +98,29 @@ c.check("## E, d_a = 0.1" in table and "## gyration aspect ratio, d_a = 0.1" in 
 rows = [l for l in table.split("## gyration")[0].splitlines() if l.startswith("| 0.2 |")]
 c.check(bool(rows) and "[" in rows[0], "with 2 seeds a cell gives mean [min, max]")
 c.check("## E, d_a = 0.1" in out, "the tables are printed")
+# results.csv: one line per case, its E at the last strain that of the case's shape file
+results = os.path.join(out1, "results.csv")
+lines = open(results).read().splitlines() if os.path.exists(results) else []
+head = lines[0].split(",") if lines else []
+c.check(len(lines) == 5 and head[:5] == ["model", "St_def", "d_a", "d_a_over_d_p", "seed"] and "E_2" in head,
+        f"results.csv: a header and one line per case ({len(lines)} lines)")
+if len(lines) == 5:
+    row = dict(zip(head, lines[1].split(",")))
+    name = f"St{row['St_def']}_da{row['d_a']}_seed{row['seed']}"
+    shape = [l.split() for l in open(os.path.join(out1, name, "agg.shape.dat")) if l.strip() and l[0] != "#"]
+    nearest = min(shape, key=lambda r: abs(float(r[1]) - 2.0))
+    c.check(row["model"] == "rigid" and abs(float(row["E_2"]) - float(nearest[2])) < 1e-5,
+            f"results.csv: E_2 of {name} is its shape file's E at strain 2 ({row['E_2']} vs {nearest[2]})")
+compare = os.path.join(SOURCE, "examples", "agglomerate", "compare_models.py")
+figure = os.path.join(work, "models.png")
+p = subprocess.run([sys.executable, compare, "--rigid", results, "--bridges", out1, "--strain", "2", "--out", figure],
+                   stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, timeout=120)
+c.check(p.returncode == 0 and os.path.getsize(figure) > 0 if os.path.exists(figure) else False,
+        f"compare_models.py draws from a results CSV and a sweep folder ({p.returncode}: {p.stdout[-200:]})")
+p = subprocess.run([sys.executable, compare, "--rigid", results, "--strain", "50", "--out", figure],
+                   stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, timeout=120)
+c.check(p.returncode != 0 and "ERROR:" in p.stdout and "E_50" in p.stdout,
+        f"compare_models.py: a strain the CSV lacks is an ERROR naming the column ({p.stdout.strip()[-120:]})")
 before = logs(out1)
 rc, out, err = sweep(out1)
 c.check(rc == 0 and "4 already finished, 0 to run" in err, f"second run: exits 0, all 4 already finished ({rc})")
