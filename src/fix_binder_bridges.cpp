@@ -46,7 +46,7 @@ using namespace LAMMPS_NS;
 using namespace FixConst;
 
 namespace {
-constexpr int NVECTOR = 8;
+constexpr int NVECTOR = 9;
 constexpr int SYNC_WIDTH = 9;      // x, v, omega changes forwarded to the ghosts
 constexpr int SOLVE_WIDTH = 6;     // the network solve's impulses / velocity changes
 constexpr int NRESTART = 8;        // global restart values
@@ -58,13 +58,14 @@ FixBinderBridges::FixBinderBridges(LAMMPS *lmp, int narg, char **arg) :
     partner(nullptr), impulse(nullptr), list(nullptr), exchange(this), comm_data(nullptr), comm_width(0),
     nbridges(0.0), ruptures(0.0), formations(0.0), dissipated(0.0), rotations(0.0), omega_z(0.0),
     last_iterations(0),
-    last_residual(0.0), last_solve_step(-1), initialised(0), warned(false), rmax(0.0)
+    last_residual(0.0), last_solve_step(-1), initialised(0), warned(false), rmax(0.0),
+    release_bits(0), captured(0.0)
 {
   vector_flag = 1;
   size_vector = NVECTOR;
   global_freq = 1;
   extvector = -1;
-  extlist = new int[NVECTOR]{1, 1, 1, 1, 0, 0, 0, 0};
+  extlist = new int[NVECTOR]{1, 1, 1, 1, 0, 0, 0, 0, 1};
   restart_global = 1;
   restart_peratom = 1;
   comm_forward = SYNC_WIDTH;
@@ -99,12 +100,16 @@ FixBinderBridges::FixBinderBridges(LAMMPS *lmp, int narg, char **arg) :
   bool have_tau = false, have_mu = false, have_hmin = false;
   for (int iarg = 5; iarg < narg; iarg += 2) {
     const char *key = arg[iarg];
+    if (strcmp(key, "capture") == 0) {
+      iarg += wetagg::parse_capture(lmp, style, narg, arg, iarg, capture) - 2;
+      continue;
+    }
     const bool known = strcmp(key, "tau") == 0 || strcmp(key, "viscosity") == 0 ||
         strcmp(key, "hmin") == 0 || strcmp(key, "tangential") == 0 || strcmp(key, "rupture") == 0 ||
         strcmp(key, "form") == 0 || strcmp(key, "tolerance") == 0 || strcmp(key, "iterations") == 0;
     if (!known)
       error->all(FLERR, "Unknown fix {} keyword '{}' (expected tau, viscosity, hmin, tangential, "
-                 "rupture, form, tolerance or iterations)", style, key);
+                 "rupture, form, capture, tolerance or iterations)", style, key);
     if (iarg + 2 > narg) error->all(FLERR, "Fix {} keyword '{}' needs a value", style, key);
     const char *val = arg[iarg + 1];
     if (strcmp(key, "tangential") == 0) {
@@ -172,7 +177,8 @@ FixBinderBridges::FixBinderBridges(LAMMPS *lmp, int narg, char **arg) :
 
   // with form > 0 the neighbor list must hold every pair of the group within 'form' of
   // contact: the fix asks for a rebuild before atoms have moved far enough to miss one
-  if (form > 0.0) {
+  // (so does a capture: the captured atoms' masks and types must reach the ghosts)
+  if (form > 0.0 || capture.on()) {
     force_reneighbor = 1;
     next_reneighbor = -1;
   }
@@ -220,6 +226,20 @@ void FixBinderBridges::init()
       error->all(FLERR, "Fix {}: fix {} ({}) integrates {} atoms of group {} as rigid bodies; "
                  "bridged atoms must move freely (fix nve/sphere or fix binder/stokes)", style,
                  other->id, other->style, both, group->names[igroup]);
+  }
+  if (capture.on() && !force->pair_match("hard/overlap", 1))
+    error->all(FLERR, "Fix {} capture needs pair_style hard/overlap (a contact is an overlap "
+               "left by its collisions)", style);
+  // a captured atom leaves the integrators that move none of the group (the dry phase's)
+  release_bits = 0;
+  for (int f = 0; f < modify->nfix && capture.on(); ++f) {
+    const Fix *other = modify->fix[f];
+    if (other == this || !other->time_integrate) continue;
+    int local = 0, both = 0;
+    for (int i = 0; i < atom->nlocal; ++i)
+      if ((atom->mask[i] & groupbit) && (atom->mask[i] & other->groupbit)) ++local;
+    MPI_Allreduce(&local, &both, 1, MPI_INT, MPI_SUM, world);
+    if (!both) release_bits |= other->groupbit;
   }
   if (neighbor->skin < form)
     error->all(FLERR, "Fix {} form {} exceeds the neighbor skin {}: pairs at that gap are not "
@@ -394,6 +414,40 @@ void FixBinderBridges::sync_ghosts()
   }
 }
 
+/* ----------------------------------------------------------------------
+   Capture (binder_capture.h), after the step's collisions and before formation: an atom
+   outside the group overlapping at least N members joins the group, keeps its velocity,
+   spin and mass, and takes the image nearest the group's centre. Its ghosts are given
+   the new mask and type at once, so that the owners of both ends of each of its contacts
+   agree and the bridges to the members it touches form in this step (the bridges, not
+   the collisions, then hold it); the next step's neighbor build carries them as usual.
+------------------------------------------------------------------------- */
+
+void FixBinderBridges::capture_dry_atoms()
+{
+  const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
+  wetagg::count_wet_contacts(lmp, list, groupbit, touching);
+  int local = 0, total = 0;
+  for (int i = 0; i < nlocal; ++i)
+    if (touching[i] >= capture.contacts) ++local;
+  MPI_Allreduce(&local, &total, 1, MPI_INT, MPI_SUM, world);
+  if (!total) return;
+  double centre[3];
+  group->xcm(igroup, group->mass(igroup), centre);
+  wetagg::wet_atoms(lmp, touching, capture, groupbit, release_bits, centre);
+  std::vector<double> wetted(nall, 0.0);
+  for (int i = 0; i < nlocal; ++i) wetted[i] = touching[i] >= capture.contacts ? 1.0 : 0.0;
+  forward(wetted, 1);
+  int *mask = atom->mask, *type = atom->type;
+  for (int i = nlocal; i < nall; ++i)
+    if (wetted[i] > 0.0) {
+      mask[i] = (mask[i] & ~release_bits) | groupbit;
+      type[i] = capture.type;
+    }
+  captured += total;
+  next_reneighbor = update->ntimestep + 1;
+}
+
 int FixBinderBridges::find_bridge(int holder, tagint other) const
 {
   for (int k = 0; k < nbridge[holder]; ++k)
@@ -503,6 +557,7 @@ void FixBinderBridges::update_topology(int &nrupt, int &nform)
 void FixBinderBridges::bridge_step(bool at_setup)
 {
   sync_ghosts();
+  if (capture.on() && !at_setup) capture_dry_atoms();
   int nrupt = 0, nform = 0;
   update_topology(nrupt, nform);
 
@@ -622,6 +677,7 @@ double FixBinderBridges::compute_vector(int n)
     case 5: return last_residual;
     case 6: return rotations;
     case 7: return omega_z;
+    case 8: return captured;
     default: return 0.0;
   }
 }
@@ -717,23 +773,24 @@ int FixBinderBridges::maxsize_restart()
   return 2 + 4 * MAXBRIDGE;
 }
 
-// Global restart data, format 2 (doubles): RESTART_MARKER, version, the NRESTART values of
+// Global restart data, format 3 (doubles): RESTART_MARKER, version, the NRESTART values of
 // format 1 (ruptures, formations, dissipated, iterations, residual, last solve step,
-// initialised, rotations), omega_z of the last step. Format 1 began with the ruptures
-// (>= 0), never with the negative marker.
+// initialised, rotations), omega_z of the last step, atoms captured (format 2 ends before
+// it: none captured). Format 1 began with the ruptures (>= 0), never with the marker.
 static constexpr double RESTART_MARKER = -5.0e7;
-static constexpr int RESTART_VERSION = 2;
+static constexpr int RESTART_VERSION = 3;
 
 void FixBinderBridges::write_restart(FILE *fp)
 {
   if (comm->me == 0) {
-    const double state[NRESTART + 3] = {RESTART_MARKER, RESTART_VERSION, ruptures, formations,
+    const double state[NRESTART + 4] = {RESTART_MARKER, RESTART_VERSION, ruptures, formations,
                                         dissipated, static_cast<double>(last_iterations),
                                         last_residual, static_cast<double>(last_solve_step),
-                                        static_cast<double>(initialised), rotations, omega_z};
+                                        static_cast<double>(initialised), rotations, omega_z,
+                                        captured};
     const int size = sizeof(state);
     fwrite(&size, sizeof(int), 1, fp);
-    fwrite(state, sizeof(double), NRESTART + 3, fp);
+    fwrite(state, sizeof(double), NRESTART + 4, fp);
   }
 }
 
@@ -741,10 +798,11 @@ void FixBinderBridges::restart(char *buf)
 {
   auto state = reinterpret_cast<double *>(buf);
   if (state[0] < 0.0) {
-    if (state[0] != RESTART_MARKER || state[1] != RESTART_VERSION)
+    if (state[0] != RESTART_MARKER || !(state[1] == 2 || state[1] == RESTART_VERSION))
       error->all(FLERR, "Fix {}: restart data of an unknown format ({} {}; this WETAGG reads "
-                 "formats 1 and {})", style, state[0], state[1], RESTART_VERSION);
+                 "formats 1 to {})", style, state[0], state[1], RESTART_VERSION);
     omega_z = state[2 + NRESTART];
+    captured = state[1] == RESTART_VERSION ? state[3 + NRESTART] : 0.0;
     state += 2;
   }
   ruptures = state[0];

@@ -15,6 +15,7 @@ FixStyle(binder/bridges,FixBinderBridges);
 #ifndef LMP_FIX_BINDER_BRIDGES_H
 #define LMP_FIX_BINDER_BRIDGES_H
 
+#include "binder_capture.h"
 #include "core/bridge_network.h"
 #include "fix.h"
 
@@ -133,6 +134,10 @@ class FixBinderBridges : public Fix {
   int initialised;         // the initial bridges were made
   bool warned;             // non-convergence reported in this run
   double rmax;             // largest radius in the group
+  int release_bits;        // groups a captured atom leaves (integrators of none of the group)
+  double captured;         // atoms captured since the fix was defined
+  wetagg::CaptureRule capture;    // dry atoms touching members join (binder_capture.h)
+  std::vector<int> touching;      // per owned atom: members it overlaps (capture)
 
   void bridge_step(bool at_setup);
   void tally_virial();
@@ -141,6 +146,7 @@ class FixBinderBridges : public Fix {
   int find_bridge(int holder, tagint other) const;
   void remove_bridge(int i, int slot);
   void check_list_reach();
+  void capture_dry_atoms();
 };
 
 }    // namespace LAMMPS_NS

@@ -40,7 +40,7 @@ using namespace FixConst;
 
 FixBinderStokes::FixBinderStokes(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), tau(0.0), viscosity(0.0), beta(1.0), dissipated(0.0), rotations(0.0),
-    omega_z(0.0), group_mass(0.0), capture_contacts(0), capture_type(0), release_bits(0),
+    omega_z(0.0), group_mass(0.0), release_bits(0),
     captured(0.0), centre{0.0, 0.0, 0.0}
 {
   time_integrate = 1;
@@ -56,16 +56,7 @@ FixBinderStokes::FixBinderStokes(LAMMPS *lmp, int narg, char **arg) :
   bool beta_given = false;
   for (int iarg = 3; iarg < narg;) {
     if (strcmp(arg[iarg], "capture") == 0) {
-      if (iarg + 3 > narg)
-        error->all(FLERR, "Fix {} keyword 'capture' needs two values: contacts and type", style);
-      capture_contacts = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
-      capture_type = utils::inumeric(FLERR, arg[iarg + 2], false, lmp);
-      if (capture_contacts < 1)
-        error->all(FLERR, "Fix {} capture contacts {} must be at least 1", style, arg[iarg + 1]);
-      if (capture_type < 1 || capture_type > atom->ntypes)
-        error->all(FLERR, "Fix {} capture type {} is not an atom type (1-{})", style, arg[iarg + 2],
-                   atom->ntypes);
-      iarg += 3;
+      iarg += wetagg::parse_capture(lmp, style, narg, arg, iarg, capture);
       continue;
     }
     if (iarg + 2 > narg) error->all(FLERR, "Fix {} keyword '{}' needs a value", style, arg[iarg]);
@@ -94,7 +85,7 @@ FixBinderStokes::FixBinderStokes(LAMMPS *lmp, int narg, char **arg) :
   if (beta_given && tau > 0.0)
     error->all(FLERR, "Fix {} beta only enters tau from the viscosity; with 'tau' give the "
                "enhanced masses with 'set ... mass' and drop beta", style);
-  if (capture_contacts) {
+  if (capture.on()) {
     // captured atoms must reach the ghosts (mask, type) before the next collisions
     force_reneighbor = 1;
     next_reneighbor = -1;
@@ -103,7 +94,7 @@ FixBinderStokes::FixBinderStokes(LAMMPS *lmp, int narg, char **arg) :
 
 int FixBinderStokes::setmask()
 {
-  return capture_contacts ? (INITIAL_INTEGRATE | END_OF_STEP) : INITIAL_INTEGRATE;
+  return capture.on() ? (INITIAL_INTEGRATE | END_OF_STEP) : INITIAL_INTEGRATE;
 }
 
 void FixBinderStokes::init()
@@ -124,7 +115,7 @@ void FixBinderStokes::init()
       error->one(FLERR, "Fix {}: atom {} of group {} has diameter {}; viscosity needs positive "
                  "diameters", style, atom->tag[i], group->names[igroup], 2.0 * atom->radius[i]);
   }
-  if (capture_contacts && !force->pair_match("hard/overlap", 1))
+  if (capture.on() && !force->pair_match("hard/overlap", 1))
     error->all(FLERR, "Fix {} capture needs pair_style hard/overlap (its contact list)", style);
 
   // the fix moves its atoms itself: no other integrator may move them too
@@ -134,7 +125,7 @@ void FixBinderStokes::init()
     Fix *other = modify->fix[f];
     if (other == this || !other->time_integrate) continue;
     // (one on group all would also move the members: an error below)
-    if (capture_contacts) release_bits |= other->groupbit;
+    if (capture.on()) release_bits |= other->groupbit;
     int local = 0;
     for (int i = 0; i < atom->nlocal; ++i)
       if ((mask[i] & groupbit) && (mask[i] & other->groupbit)) ++local;
@@ -307,13 +298,10 @@ void FixBinderStokes::restart(char *buf)
 }
 
 /* ----------------------------------------------------------------------
-   Capture (not in the paper, which mentions it without a rule): after the step's
-   collisions, a dry atom that overlaps at least capture_contacts members is wetted by the
-   binder and joins the agglomerate. It keeps its velocity and mass (momentum is conserved;
-   the drag then removes its motion relative to the frame), takes capture_type (so the
-   pair coefficients of binder pairs apply to it) and leaves the groups of the other
-   integrators. Counted over the pair style's newton-off list: a pair with a ghost is also
-   listed by the ghost's owner, so each owned end is counted exactly once.
+   Capture (binder_capture.h): after the step's collisions, over the pair style's
+   newton-off list. The captured atom keeps its velocity and mass (momentum is conserved;
+   the drag then removes its motion relative to the frame); its image is chosen near the
+   frame's centre of this step.
 ------------------------------------------------------------------------- */
 
 void FixBinderStokes::end_of_step()
@@ -329,36 +317,6 @@ void FixBinderStokes::end_of_step()
 
 int FixBinderStokes::capture_dry_atoms()
 {
-  NeighList *list = force->pair->list;
-  double **x = atom->x;
-  int *mask = atom->mask, *type = atom->type;
-  const double *radius = atom->radius;
-  const int nlocal = atom->nlocal;
-  touching.assign(nlocal, 0);    // a member: its storage is kept from step to step
-  for (int ii = 0; ii < list->inum; ++ii) {
-    const int i = list->ilist[ii];
-    const bool wet_i = mask[i] & groupbit;
-    const int *jlist = list->firstneigh[i];
-    for (int jj = 0; jj < list->numneigh[i]; ++jj) {
-      const int j = jlist[jj] & NEIGHMASK;
-      const bool wet_j = mask[j] & groupbit;
-      if (wet_i == wet_j) continue;
-      const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
-      const double contact = radius[i] + radius[j];
-      if (dx * dx + dy * dy + dz * dz >= contact * contact) continue;
-      if (!wet_i) ++touching[i];
-      if (!wet_j && j < nlocal) ++touching[j];
-    }
-  }
-  int now = 0;
-  for (int i = 0; i < nlocal; ++i) {
-    if (touching[i] < capture_contacts) continue;
-    mask[i] = (mask[i] & ~release_bits) | groupbit;
-    type[i] = capture_type;
-    // a dry atom's image flags count its trips round the box: give it those of the
-    // agglomerate's side, so the group stays compact in unwrapped coordinates
-    atom->image[i] = wetagg::image_nearest(domain, x[i], centre);
-    ++now;
-  }
-  return now;
+  wetagg::count_wet_contacts(lmp, force->pair->list, groupbit, touching);
+  return wetagg::wet_atoms(lmp, touching, capture, groupbit, release_bits, centre);
 }

@@ -13,6 +13,7 @@ FixStyle(binder/stokes,FixBinderStokes);
 #ifndef LMP_FIX_BINDER_STOKES_H
 #define LMP_FIX_BINDER_STOKES_H
 
+#include "binder_capture.h"
 #include "fix.h"
 
 #include <vector>
@@ -42,8 +43,7 @@ class FixBinderStokes : public Fix {
   double rotations;    // integral of omega_z dt / 2 pi
   double omega_z;      // angular velocity of the last step
   double group_mass;
-  int capture_contacts;    // a dry atom touching this many members joins (0: no capture)
-  int capture_type;        // type it is given
+  wetagg::CaptureRule capture;    // dry atoms touching members join (binder_capture.h)
   int release_bits;        // group bits of the other integrators, cleared on capture
   double captured;         // atoms captured since the fix was defined
   double centre[3];        // group centre of mass (unwrapped) at the start of the step

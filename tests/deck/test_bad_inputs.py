@@ -405,6 +405,12 @@ case("bridges: a bridged atom of diameter 0", bridges(CONST, pre="set atom 2 dia
      "atom 2 has diameter 0 and mass")
 case("bridges: a bridged atom of diameter 0 (2 ranks: Error::one on its owner)",
      bridges(CONST, pre="set atom 2 diameter 0.0", pair_style=False), "atom 2 has diameter 0 and mass", nprocs=2)
+case("bridges: capture with no contacts", bridges(CONST + " capture 0 1"), "capture contacts 0 must be at least 1")
+case("bridges: capture to a missing type", bridges(CONST + " capture 2 3"), "capture type 3 is not an atom type (1-1)")
+case("bridges: capture without a type", bridges(CONST + " capture 2"), "'capture' needs two values")
+case("bridges: capture without hard/overlap",
+     bridges(CONST + " capture 2 1", pre="pair_style zero 1.0\npair_coeff * *", pair_style=False),
+     "capture needs pair_style hard/overlap")
 # 2D/3D: the bridges take a disc's inertia in 2D, a sphere's in 3D; a disc integrator in 3D
 # is refused by LAMMPS itself
 case("bridges: fix nve/sphere disc in 3D", bridges(CONST, dim=3, integrator="fix move all nve/sphere disc"),

@@ -5,7 +5,8 @@
    bridged cluster (2D and 3D) to round-off, 1 and 2 ranks, newton on and off, and 1 vs 2
    ranks trajectories; 3. rupture on the first step whose gap exceeds s_c; 4. formation
    on the step the gap comes within 'form'; 5. a cluster across the periodic (Lees-Edwards)
-   and processor boundaries, 1 vs 2 ranks; 6. restart (bad input: test_bad_inputs.py)."""
+   and processor boundaries, 1 vs 2 ranks; 6. restart; 7. virial; 8. capture of dry disks
+   (bad input: test_bad_inputs.py)."""
 import math
 import os
 import random
@@ -589,6 +590,79 @@ for nprocs, virial in ((1, "yes"), (2, "yes"), (1, "no")):
     else:
         c.check(scale > 1e-3 and max(abs(v) for v in got.values()) == 0.0 and max(abs(v) for v in per_atom.values()) == 0.0,
                 f"fix_modify virial no: pressure and stress/atom without the bridges ({got['xx']:.3g}, {per_atom['xx']:.3g})")
+
+
+# 8. Capture (optional, 'capture 2 2'): a dry disk (type 1, integrated by the dry phase's fix
+# nve) overlapping two bridged disks after its collision joins the group, takes type 2,
+# leaves the dry integrator's group and is bridged to both in the same step; a dry disk
+# overlapping one wet disk is not captured. The captured disk sits on the processor
+# boundary (x = 0) between its two partners, so on 2 ranks the owner of partner 1 bridges
+# it through its ghost, whose new mask it must be sent. Momentum kept; the count, the group
+# and the type survive a restart.
+CAPTURE_FIXES = """pair_style hard/overlap tolerance 1e-12 sweeps 1000
+pair_coeff * * 0.0
+neighbor 0.3 bin
+neigh_modify delay 0 every 1 check yes
+group wet type 2
+group dry type 1
+fix move dry nve
+fix wetmove wet nve/sphere disc
+fix br wet binder/bridges law constant tau 0.05 form 1e-6 capture 2 2
+fix 2d all enforce2d
+compute p all reduce sum vx vy
+variable nwet equal count(wet)
+variable ndry equal count(dry)
+thermo_style custom step c_p[1] c_p[2] v_nwet v_ndry f_br[1] f_br[3] f_br[9]
+thermo_modify format float %22.15e norm no
+thermo 1
+"""
+
+
+def capture_deck(nprocs):
+    layout = "processors 2 1 1\n" if nprocs == 2 else ""
+    return head(extra=layout) + """region box block -6 6 -6 6 -0.5 0.5 units box
+create_box 2 box
+create_atoms 2 single -0.5 0.0 0.0 units box
+create_atoms 2 single 0.5 0.0 0.0 units box
+create_atoms 2 single 3.9 0.0 0.0 units box
+create_atoms 1 single 0.0 0.84 0.0 units box
+create_atoms 1 single 3.0 0.0 0.0 units box
+set group all diameter 1.0
+set group all mass 1.0
+set atom 4 vx 0.05 vy -0.3
+set atom 5 vx 0.1
+""" + CAPTURE_FIXES + """timestep 0.01
+run 3
+run 2
+write_restart cap.restart
+"""
+
+
+for np_ in (1, 2):
+    out, wcap = run_ok(capture_deck(np_), workdir=workdir(), nprocs=np_)
+    rows = thermo(out)
+    end = rows[-1]
+    drift = max(abs(r[k] - rows[0][k]) for r in rows for k in ("c_p[1]", "c_p[2]"))
+    first = next((r for r in rows if r["f_br[9]"] > 0), None)
+    c.check(rows[0]["f_br[1]"] == 1 and end["v_nwet"] == 4 and end["v_ndry"] == 1 and end["f_br[9]"] == 1
+            and end["f_br[1]"] == 3 and end["f_br[3]"] == 2 and first is not None and first["f_br[1]"] == 3
+            and drift < 1e-14,
+            f"capture 2 on {np_} rank(s): group {end['v_nwet']:.0f} (from 3), dry {end['v_ndry']:.0f} (from 2), "
+            f"captured {end['f_br[9]']:.0f}, bridges {rows[0]['f_br[1]']:.0f} -> {end['f_br[1]']:.0f} "
+            f"({end['f_br[3]']:.0f} formed, {first['f_br[1]'] if first else 0:.0f} on the capture step "
+            f"{first['Step'] if first else -1:.0f}); momentum drift {drift:.1e}")
+    if np_ == 2:
+        reread = PREAMBLE + """read_restart cap.restart
+""" + CAPTURE_FIXES.replace("group wet type 2\ngroup dry type 1\n", "") + """group t2 type 2
+variable nt2 equal count(t2)
+thermo_style custom step f_br[1] f_br[9] v_nwet v_nt2
+thermo_modify norm no
+run 1
+"""
+        r = thermo(run_ok(reread, workdir=wcap)[0])[-1]
+        c.check(r["f_br[9]"] == 1 and r["v_nwet"] == 4 and r["v_nt2"] == 4 and r["f_br[1]"] == 3,
+                f"capture after restart: count {r['f_br[9]']:.0f}, group {r['v_nwet']:.0f}, type 2 {r['v_nt2']:.0f}, "
+                f"bridges {r['f_br[1]']:.0f}")
 
 
 c.finish()
