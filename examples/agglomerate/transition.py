@@ -4,7 +4,9 @@ which the mean over the seeds of E at a strain first exceeds a threshold (defaul
 interpolated linearly in log St_def between the two grid points that bracket it, with a
 16-84 % range from a bootstrap over the seeds (each St_def's seeds drawn with replacement).
 Unlike the two-line knee fit of sweep.py, it needs no model of E(St_def) and is stable with
-few seeds; it says where E reaches a given size, not where the slope changes.
+few seeds; it says where E reaches a given size, not where the slope changes. The bootstrap
+range covers the seeds' scatter only: where E jumps between two grid points, the crossing is
+known only to lie between them (the table names them), whatever the range says.
 
   python3 transition.py RESULTS.csv [...] [--strain 100] [--threshold 1.1]
 
@@ -50,6 +52,17 @@ def bootstrap(points, threshold, n=1000, seed=1):
     return pick(0.16), pick(0.84), none
 
 
+def bracket(points, x):
+    """The grid points on either side of a crossing x, with their mean E."""
+    sts = sorted(points)
+    if x is None or x == sts[0]:
+        return "-"
+    hi = min(s for s in sts if s >= x)
+    lo = max(s for s in sts if s < hi)
+    mean = lambda s: sum(points[s]) / len(points[s])  # noqa: E731
+    return f"{lo:g} ({mean(lo):.3f}) - {hi:g} ({mean(hi):.3f})"
+
+
 def read(paths, strain):
     """{(model, d_a, d_a/d_p): {St_def: [E per seed]}} from results CSVs."""
     out = {}
@@ -74,8 +87,8 @@ def main():
         raise SystemExit(f"ERROR: --threshold {a.threshold:g} must be above 1 (E of a round agglomerate)")
     data = read(a.results, a.strain)
     print(f"| model | d_a/d_p | seeds | St_def where mean E({a.strain:g}) first exceeds {a.threshold:g} "
-          f"| bootstrap 16-84 % | resamplings without a crossing |")
-    print("|---|---|---|---|---|---|")
+          f"| between grid points (mean E) | bootstrap 16-84 % | resamplings without a crossing |")
+    print("|---|---|---|---|---|---|---|")
     for (model, da, ratio), points in sorted(data.items()):
         x = crossing(points, a.threshold)
         lo, hi, none = bootstrap(points, a.threshold)
@@ -84,7 +97,7 @@ def main():
         where = ("none in the grid" if x is None else
                  f"at or below {first:g}" if x == first else f"{x:.3g}")
         rng_txt = " - ".join("above the grid" if math.isinf(v) else f"{v:.3g}" for v in (lo, hi))
-        print(f"| {model} | {ratio:.2f} | {seeds} | {where} | {rng_txt} | {none} |")
+        print(f"| {model} | {ratio:.2f} | {seeds} | {where} | {bracket(points, x)} | {rng_txt} | {none} |")
 
 
 if __name__ == "__main__":

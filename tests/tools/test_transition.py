@@ -44,7 +44,8 @@ with tempfile.TemporaryDirectory(prefix="wetagg-transition-") as work:
         return p.returncode, p.stdout
 
     rc, out = run()
-    c.check(rc == 0 and "| bridges | 21.91 | 2 | 0.0215 |" in out, f"table line with the crossing ({out.strip()[-160:]})")
+    c.check(rc == 0 and "| bridges | 21.91 | 2 | 0.0215 | 0.01 (1.050) - 0.1 (1.200) |" in out,
+        f"table line with the crossing and its bracketing grid points ({out.strip()[-160:]})")
     rc, out = run("--threshold", "2")
     c.check(rc == 0 and "none in the grid" in out, "no crossing: 'none in the grid'")
     rc, out = run("--threshold", "0.9")
