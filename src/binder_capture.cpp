@@ -11,6 +11,16 @@ using namespace LAMMPS_NS;
 
 namespace wetagg {
 
+int atoms_in_both(LAMMPS *lmp, int groupbit, int otherbit)
+{
+  const int *mask = lmp->atom->mask;
+  int local = 0, all = 0;
+  for (int i = 0; i < lmp->atom->nlocal; ++i)
+    if ((mask[i] & groupbit) && (mask[i] & otherbit)) ++local;
+  MPI_Allreduce(&local, &all, 1, MPI_INT, MPI_SUM, lmp->world);
+  return all;
+}
+
 int parse_capture(LAMMPS *lmp, const char *style, int narg, char **arg, int iarg, CaptureRule &rule)
 {
   if (iarg + 3 > narg)

@@ -26,6 +26,10 @@ struct CaptureRule {
   bool on() const { return contacts > 0; }
 };
 
+// Atoms in both groups (bit masks), summed over all ranks: which integrators move a binder's
+// atoms (the dry phase's move none of them; a captured atom leaves those).
+int atoms_in_both(LAMMPS_NS::LAMMPS *lmp, int groupbit, int otherbit);
+
 // Reads "capture N TYPE" starting at arg[iarg] (== "capture"); errors name the bad value.
 // Returns the number of arguments used (3).
 int parse_capture(LAMMPS_NS::LAMMPS *lmp, const char *style, int narg, char **arg, int iarg,

@@ -218,10 +218,7 @@ void FixBinderBridges::init()
   for (int f = 0; f < modify->nfix; ++f) {
     const Fix *other = modify->fix[f];
     if (!other->rigid_flag) continue;
-    int local = 0, both = 0;
-    for (int i = 0; i < atom->nlocal; ++i)
-      if ((atom->mask[i] & groupbit) && (atom->mask[i] & other->groupbit)) ++local;
-    MPI_Allreduce(&local, &both, 1, MPI_INT, MPI_SUM, world);
+    const int both = wetagg::atoms_in_both(lmp, groupbit, other->groupbit);
     if (both)
       error->all(FLERR, "Fix {}: fix {} ({}) integrates {} atoms of group {} as rigid bodies; "
                  "bridged atoms must move freely (fix nve/sphere or fix binder/stokes)", style,
@@ -235,11 +232,7 @@ void FixBinderBridges::init()
   for (int f = 0; f < modify->nfix && capture.on(); ++f) {
     const Fix *other = modify->fix[f];
     if (other == this || !other->time_integrate) continue;
-    int local = 0, both = 0;
-    for (int i = 0; i < atom->nlocal; ++i)
-      if ((atom->mask[i] & groupbit) && (atom->mask[i] & other->groupbit)) ++local;
-    MPI_Allreduce(&local, &both, 1, MPI_INT, MPI_SUM, world);
-    if (!both) release_bits |= other->groupbit;
+    if (!wetagg::atoms_in_both(lmp, groupbit, other->groupbit)) release_bits |= other->groupbit;
   }
   if (neighbor->skin < form)
     error->all(FLERR, "Fix {} form {} exceeds the neighbor skin {}: pairs at that gap are not "

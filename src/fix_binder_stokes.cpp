@@ -119,18 +119,13 @@ void FixBinderStokes::init()
     error->all(FLERR, "Fix {} capture needs pair_style hard/overlap (its contact list)", style);
 
   // the fix moves its atoms itself: no other integrator may move them too
-  const int *mask = atom->mask;
   release_bits = 0;
   for (int f = 0; f < modify->nfix; ++f) {
     Fix *other = modify->fix[f];
     if (other == this || !other->time_integrate) continue;
     // (one on group all would also move the members: an error below)
     if (capture.on()) release_bits |= other->groupbit;
-    int local = 0;
-    for (int i = 0; i < atom->nlocal; ++i)
-      if ((mask[i] & groupbit) && (mask[i] & other->groupbit)) ++local;
-    int both = 0;
-    MPI_Allreduce(&local, &both, 1, MPI_INT, MPI_SUM, world);
+    const int both = wetagg::atoms_in_both(lmp, groupbit, other->groupbit);
     if (both)
       error->all(FLERR, "Fix {} integrates group {} itself, but fix {} ({}) also moves {} of its "
                  "atoms: apply that fix to a group without them (e.g. group rest subtract all {})",
