@@ -46,26 +46,56 @@ using namespace LAMMPS_NS;
 using namespace FixConst;
 
 namespace {
-constexpr int NVECTOR = 9;
+constexpr int NVECTOR = 10;
 constexpr int SYNC_WIDTH = 9;      // x, v, omega changes forwarded to the ghosts
 constexpr int SOLVE_WIDTH = 6;     // the network solve's impulses / velocity changes
 constexpr int NRESTART = 8;        // global restart values
+
+// Calls visit(holder, other) once for each pair of the newton-off list that 'accept's and
+// whose centres are closer than the sum of radii plus 'extra' (closer or equal with
+// 'or_equal'): each pair with a ghost is also listed by the ghost's owner, so only the
+// owner of the smaller ID visits it, as the holder (owned), with the other end as listed
+template <class Accept, class Visit>
+void each_pair_once(const Atom *atom, const NeighList *list, double extra, bool or_equal,
+                    Accept accept, Visit visit)
+{
+  double **x = atom->x;
+  const double *radius = atom->radius;
+  const tagint *tag = atom->tag;
+  const int nlocal = atom->nlocal;
+  for (int ii = 0; ii < list->inum; ++ii) {
+    const int i = list->ilist[ii];
+    const int *jlist = list->firstneigh[i];
+    for (int jj = 0; jj < list->numneigh[i]; ++jj) {
+      const int j = jlist[jj] & NEIGHMASK;
+      if (tag[i] == tag[j] || !accept(i, j)) continue;
+      const double d[3] = {x[j][0] - x[i][0], x[j][1] - x[i][1], x[j][2] - x[i][2]};
+      const double reach = radius[i] + radius[j] + extra;
+      const double r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+      if (or_equal ? r2 > reach * reach : r2 >= reach * reach) continue;
+      if (tag[i] < tag[j])
+        visit(i, j);
+      else if (j < nlocal)
+        visit(j, i);
+    }
+  }
+}
 }    // namespace
 
 FixBinderBridges::FixBinderBridges(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), law(LAW_CONSTANT), tau(0.0), viscosity(0.0), hmin(0.0), tangential(true),
-    rupture(-1.0), form(0.0), tolerance(1e-8), max_iterations(1000), nbridge(nullptr),
+    contacts(true), rupture(-1.0), form(0.0), tolerance(1e-8), max_iterations(1000), nbridge(nullptr),
     partner(nullptr), impulse(nullptr), list(nullptr), exchange(this), comm_data(nullptr), comm_width(0),
     nbridges(0.0), ruptures(0.0), formations(0.0), dissipated(0.0), rotations(0.0), omega_z(0.0),
     last_iterations(0),
-    last_residual(0.0), last_solve_step(-1), initialised(0), warned(false), rmax(0.0),
+    last_residual(0.0), last_held(0), warned_contacts(false), last_solve_step(-1), initialised(0), warned(false), rmax(0.0),
     release_bits(0), captured(0.0)
 {
   vector_flag = 1;
   size_vector = NVECTOR;
   global_freq = 1;
   extvector = -1;
-  extlist = new int[NVECTOR]{1, 1, 1, 1, 0, 0, 0, 0, 1};
+  extlist = new int[NVECTOR]{1, 1, 1, 1, 0, 0, 0, 0, 1, 1};
   restart_global = 1;
   restart_peratom = 1;
   comm_forward = SYNC_WIDTH;
@@ -105,11 +135,12 @@ FixBinderBridges::FixBinderBridges(LAMMPS *lmp, int narg, char **arg) :
       continue;
     }
     const bool known = strcmp(key, "tau") == 0 || strcmp(key, "viscosity") == 0 ||
-        strcmp(key, "hmin") == 0 || strcmp(key, "tangential") == 0 || strcmp(key, "rupture") == 0 ||
+        strcmp(key, "hmin") == 0 || strcmp(key, "tangential") == 0 || strcmp(key, "contacts") == 0 ||
+        strcmp(key, "rupture") == 0 ||
         strcmp(key, "form") == 0 || strcmp(key, "tolerance") == 0 || strcmp(key, "iterations") == 0;
     if (!known)
       error->all(FLERR, "Unknown fix {} keyword '{}' (expected tau, viscosity, hmin, tangential, "
-                 "rupture, form, capture, tolerance or iterations)", style, key);
+                 "contacts, rupture, form, capture, tolerance or iterations)", style, key);
     if (iarg + 2 > narg) error->all(FLERR, "Fix {} keyword '{}' needs a value", style, key);
     const char *val = arg[iarg + 1];
     if (strcmp(key, "tangential") == 0) {
@@ -119,6 +150,13 @@ FixBinderBridges::FixBinderBridges(LAMMPS *lmp, int narg, char **arg) :
         tangential = false;
       else
         error->all(FLERR, "Fix {} tangential '{}' is not 'yes' or 'no'", style, val);
+    } else if (strcmp(key, "contacts") == 0) {
+      if (strcmp(val, "yes") == 0)
+        contacts = true;
+      else if (strcmp(val, "no") == 0)
+        contacts = false;
+      else
+        error->all(FLERR, "Fix {} contacts '{}' is not 'yes' or 'no'", style, val);
     } else if (strcmp(key, "rupture") == 0) {
       if (strcmp(val, "none") == 0) {
         rupture = -1.0;
@@ -310,7 +348,7 @@ void FixBinderBridges::setup_pre_force(int vflag)
 void FixBinderBridges::setup(int vflag)
 {
   v_init(vflag);
-  warned = false;
+  warned = warned_contacts = false;
   double local = 0.0;
   for (int i = 0; i < atom->nlocal; ++i)
     if (atom->mask[i] & groupbit) local = std::max(local, atom->radius[i]);
@@ -502,45 +540,45 @@ void FixBinderBridges::update_topology(int &nrupt, int &nform)
     }
   }
 
-  // formation: each pair of the newton-off list with a ghost is also listed by the
-  // ghost's owner; only the owner of the smaller ID adds the bridge
+  // formation: group pairs within 'form' of contact without a bridge
   if (list) {
-    for (int ii = 0; ii < list->inum; ++ii) {
-      const int i = list->ilist[ii];
-      if (!(mask[i] & groupbit)) continue;
-      const int *jlist = list->firstneigh[i];
-      for (int jj = 0; jj < list->numneigh[i]; ++jj) {
-        const int j = jlist[jj] & NEIGHMASK;
-        if (!(mask[j] & groupbit) || tag[i] == tag[j]) continue;
-        const double d[3] = {x[j][0] - x[i][0], x[j][1] - x[i][1], x[j][2] - x[i][2]};
-        const double reach = radius[i] + radius[j] + form;
-        if (d[0] * d[0] + d[1] * d[1] + d[2] * d[2] > reach * reach) continue;
-        int holder, other;
-        if (tag[i] < tag[j]) {
-          holder = i;
-          other = j;
-        } else if (j < nlocal) {
-          holder = j;
-          other = i;
-        } else {
-          continue;
-        }
-        if (find_bridge(holder, tag[other]) >= 0) continue;
-        if (nbridge[holder] >= MAXBRIDGE)
-          error->one(FLERR, "Fix {}: atom {} would hold more than {} bridges (to atoms with larger "
-                     "IDs) on step {}", style, tag[holder], MAXBRIDGE, update->ntimestep);
-        const int slot = nbridge[holder]++;
-        partner[holder][slot] = tag[other];
-        for (int k = 0; k < 3; ++k) impulse[holder][3 * slot + k] = 0.0;
-        held.push_back({tag[holder], tag[other], holder, domain->closest_image(holder, other), slot});
-        ++nform;
-      }
-    }
+    auto both_wet = [&](int i, int j) { return (mask[i] & groupbit) && (mask[j] & groupbit); };
+    each_pair_once(atom, list, form, true, both_wet, [&](int holder, int other) {
+      if (find_bridge(holder, tag[other]) >= 0) return;
+      if (nbridge[holder] >= MAXBRIDGE)
+        error->one(FLERR, "Fix {}: atom {} would hold more than {} bridges (to atoms with larger "
+                   "IDs) on step {}", style, tag[holder], MAXBRIDGE, update->ntimestep);
+      const int slot = nbridge[holder]++;
+      partner[holder][slot] = tag[other];
+      for (int k = 0; k < 3; ++k) impulse[holder][3 * slot + k] = 0.0;
+      held.push_back({tag[holder], tag[other], holder, domain->closest_image(holder, other), slot});
+      ++nform;
+    });
   }
 
   // a fixed order (by IDs) makes the solve independent of the local atom order, so a
   // restarted run repeats the uninterrupted one
   std::sort(held.begin(), held.end(), [](const Held &a, const Held &b) {
+    return a.ti < b.ti || (a.ti == b.ti && a.tj < b.tj);
+  });
+}
+
+// contacts yes: the pairs of a group atom and an atom outside the group that overlap now,
+// each taken once (by the owner of the smaller ID, as formation does); the solve must not
+// leave them approaching either
+void FixBinderBridges::find_touches()
+{
+  touches.clear();
+  if (!contacts || !list) return;
+  const int *mask = atom->mask;
+  const tagint *tag = atom->tag;
+  auto one_wet = [&](int i, int j) {
+    return static_cast<bool>(mask[i] & groupbit) != static_cast<bool>(mask[j] & groupbit);
+  };
+  each_pair_once(atom, list, 0.0, false, one_wet, [&](int holder, int other) {
+    touches.push_back({tag[holder], tag[other], holder, domain->closest_image(holder, other)});
+  });
+  std::sort(touches.begin(), touches.end(), [](const Touch &a, const Touch &b) {
     return a.ti < b.ti || (a.ti == b.ti && a.tj < b.tj);
   });
 }
@@ -553,6 +591,7 @@ void FixBinderBridges::bridge_step(bool at_setup)
   if (capture.on() && !at_setup) capture_dry_atoms();
   int nrupt = 0, nform = 0;
   update_topology(nrupt, nform);
+  find_touches();
 
   double **x = atom->x;
   const double *radius = atom->radius, *rmass = atom->rmass;
@@ -572,13 +611,19 @@ void FixBinderBridges::bridge_step(bool at_setup)
           ? wetagg::constant_bridge_law(rmass[i], rmass[j], tau)
           : wetagg::lubrication_bridge_law(radius[i], radius[j], gap, viscosity, hmin);
       if (!tangential) c.ct = 0.0;
+      // an overlapping pair is in contact: the solve may not leave it approaching (the
+      // collisions of this step left it so), else the next drift moves it deeper
+      const bool contact = contacts && gap < 0.0;
       try {
-        network.add(i, j, x[i], x[j], radius[i], radius[j], c.cn, c.ct, &impulse[i][3 * h.slot]);
+        network.add(i, j, x[i], x[j], radius[i], radius[j], c.cn, c.ct, &impulse[i][3 * h.slot],
+                    contact);
       } catch (const std::exception &err) {
         error->one(FLERR, "Fix {}: bridge of atoms {} and {} on step {}: {}", style, h.ti, h.tj,
                    update->ntimestep, err.what());
       }
     }
+    for (const Touch &t : touches)
+      network.add(t.i, t.j, x[t.i], x[t.j], radius[t.i], radius[t.j], 0.0, 0.0, nullptr, true);
     const double inertia = domain->dimension == 2 ? 0.5 : 0.4;    // disc, sphere
     inv_mass.resize(nall);
     inv_inertia.resize(nall);
@@ -597,16 +642,27 @@ void FixBinderBridges::bridge_step(bool at_setup)
     const auto &solved = network.bridges();
     for (size_t b = 0; b < held.size(); ++b)
       for (int k = 0; k < 3; ++k) impulse[held[b].i][3 * held[b].slot + k] = solved[b].lambda[k];
+    touch_impulse.resize(3 * touches.size());
+    for (size_t t = 0; t < touches.size(); ++t)
+      for (int k = 0; k < 3; ++k) touch_impulse[3 * t + k] = solved[held.size() + t].lambda[k];
     local_diss = network.dissipation();
     // (LAMMPS 2021's Fix::v_setup leaves vflag_either unset: test the two flags)
     if (vflag_global || vflag_atom) tally_virial();
     last_iterations = res.iterations;
     last_residual = res.residual;
+    last_held = res.held;
+    if (!res.settled && !warned_contacts) {
+      warned_contacts = true;
+      if (comm->me == 0)
+        error->warning(FLERR, "Fix {}: the set of contacts held at zero approach still changed "
+                       "after {} solves on step {} ({} held); warned once per run", style,
+                       res.passes, update->ntimestep, res.held);
+    }
     last_solve_step = update->ntimestep;
     // CG stopped on its own criterion unless it used up its iterations; the true residual
     // it reports can then still exceed the tolerance by the round-off of the velocity
     // update, once relative velocities are some 1e-13 of the velocities themselves
-    if (!res.converged && res.iterations >= max_iterations && !warned) {
+    if (!res.converged && res.exhausted && !warned) {
       warned = true;
       if (comm->me == 0)
         error->warning(FLERR, "Fix {}: bridge solve did not converge on step {}: relative "
@@ -638,17 +694,20 @@ void FixBinderBridges::tally_virial()
   const int nall = atom->nlocal + atom->nghost;
   const double inv_dt = 1.0 / update->dt;
   if (vflag_atom) atom_virial.assign(6 * static_cast<size_t>(nall), 0.0);
-  for (const Held &h : held) {
-    const double *l = &impulse[h.i][3 * h.slot];
-    const double d[3] = {x[h.j][0] - x[h.i][0], x[h.j][1] - x[h.i][1], x[h.j][2] - x[h.i][2]};
+  const size_t nheld = held.size();
+  for (size_t b = 0; b < nheld + touches.size(); ++b) {
+    const int i = b < nheld ? held[b].i : touches[b - nheld].i;
+    const int j = b < nheld ? held[b].j : touches[b - nheld].j;
+    const double *l = b < nheld ? &impulse[i][3 * held[b].slot] : &touch_impulse[3 * (b - nheld)];
+    const double d[3] = {x[j][0] - x[i][0], x[j][1] - x[i][1], x[j][2] - x[i][2]};
     const double w[6] = {d[0] * l[0] * inv_dt, d[1] * l[1] * inv_dt, d[2] * l[2] * inv_dt,
                          d[0] * l[1] * inv_dt, d[0] * l[2] * inv_dt, d[1] * l[2] * inv_dt};
     if (vflag_global)
       for (int k = 0; k < 6; ++k) virial[k] += w[k];
     if (vflag_atom)
       for (int k = 0; k < 6; ++k) {
-        atom_virial[6 * static_cast<size_t>(h.i) + k] += 0.5 * w[k];
-        atom_virial[6 * static_cast<size_t>(h.j) + k] += 0.5 * w[k];
+        atom_virial[6 * static_cast<size_t>(i) + k] += 0.5 * w[k];
+        atom_virial[6 * static_cast<size_t>(j) + k] += 0.5 * w[k];
       }
   }
   if (!vflag_atom) return;
@@ -671,6 +730,7 @@ double FixBinderBridges::compute_vector(int n)
     case 6: return rotations;
     case 7: return omega_z;
     case 8: return captured;
+    case 9: return last_held;
     default: return 0.0;
   }
 }

@@ -77,6 +77,7 @@ class FixBinderBridges : public Fix {
   double viscosity;    // lubrication law: liquid viscosity
   double hmin;         // lubrication law: smallest gap the law is evaluated at
   bool tangential;     // tangential resistance on
+  bool contacts;       // overlapping bridged pairs may not be left approaching by the solve
   double rupture;      // rupture gap s_c, or < 0: bridges never rupture
   double form;         // a bridge forms at gaps <= form
   double tolerance;    // CG relative residual
@@ -111,6 +112,14 @@ class FixBinderBridges : public Fix {
     int i, j, slot;
   };
   std::vector<Held> held;
+  // an overlapping pair of a group atom and one outside it (contacts yes): atom i (owned, the
+  // smaller ID), the closest image j of the other; its contact impulse of this step
+  struct Touch {
+    tagint ti, tj;
+    int i, j;
+  };
+  std::vector<Touch> touches;
+  std::vector<double> touch_impulse;    // 3 per touch (xyz, on j)
 
   std::vector<double> snapshot;    // x, v, omega of the owned atoms before the forces (9 each)
   std::vector<double> atom_virial; // per-atom virial of a step, 6 per owned+ghost atom
@@ -130,6 +139,8 @@ class FixBinderBridges : public Fix {
   double omega_z;          // the group's rigid-body angular velocity after the last step
   int last_iterations;     // CG iterations of the last solve
   double last_residual;    // its relative residual
+  int last_held;           // contact bridges held at zero approach in the last solve
+  bool warned_contacts;    // an unsettled contact set reported in this run
   bigint last_solve_step;  // step of the last solve (-1: none yet)
   int initialised;         // the initial bridges were made
   bool warned;             // non-convergence reported in this run
@@ -143,6 +154,7 @@ class FixBinderBridges : public Fix {
   void tally_virial();
   void sync_ghosts();
   void update_topology(int &nrupt, int &nform);
+  void find_touches();
   int find_bridge(int holder, tagint other) const;
   void remove_bridge(int i, int slot);
   void check_list_reach();

@@ -51,11 +51,12 @@ BridgeNetwork::BridgeNetwork(int dimension) : dim_(dimension)
 }
 
 void BridgeNetwork::add(int i, int j, const double *xi, const double *xj, double ri, double rj,
-                        double cn, double ct, const double *lambda0)
+                        double cn, double ct, const double *lambda0, bool contact)
 {
   if (i == j) throw std::invalid_argument("BridgeNetwork::add: a bridge needs two particles");
-  if (!(cn > 0.0) || !(ct >= 0.0))
-    throw std::invalid_argument("BridgeNetwork::add: need cn > 0, ct >= 0");
+  const bool contact_alone = contact && cn == 0.0 && ct == 0.0;
+  if (!(cn > 0.0 || contact_alone) || !(ct >= 0.0))
+    throw std::invalid_argument("BridgeNetwork::add: need cn > 0, ct >= 0 (cn = ct = 0: a contact)");
   Bridge b;
   b.i = i;
   b.j = j;
@@ -93,9 +94,11 @@ void BridgeNetwork::add(int i, int j, const double *xi, const double *xj, double
   // orbital moment of the bridge forces, and so conserves total angular momentum
   b.ai = b.r * ri / (ri + rj);
   b.aj = b.r * rj / (ri + rj);
-  b.active[0] = true;
+  b.active[0] = !contact_alone;    // a contact alone acts only while held
   b.active[1] = ct > 0.0;
   b.active[2] = ct > 0.0 && dim_ == 3;
+  b.contact = contact;
+  b.held = false;
   b.local[0] = lambda0 ? dot3(lambda0, b.n) : 0.0;
   b.local[1] = lambda0 && b.active[1] ? dot3(lambda0, b.t1) : 0.0;
   b.local[2] = lambda0 && b.active[2] ? dot3(lambda0, b.t2) : 0.0;
@@ -164,9 +167,8 @@ void BridgeNetwork::apply(const std::vector<double> &p, std::vector<double> &q, 
   gather(work_.data(), 6, work_.data() + 3, q);
   for (std::size_t b = 0; b < bridges_.size(); ++b) {
     const Bridge &br = bridges_[b];
-    q[3 * b] += p[3 * b] / (br.cn * dt);
-    for (int k = 1; k < 3; ++k)
-      if (br.active[k]) q[3 * b + k] += p[3 * b + k] / (br.ct * dt);
+    for (int k = 0; k < 3; ++k)
+      if (resists(br, k)) q[3 * b + k] += p[3 * b + k] / (coefficient(br, k) * dt);
   }
 }
 
@@ -190,35 +192,13 @@ double BridgeNetwork::dot(const std::vector<double> &a, const std::vector<double
   return ex.sum(s);
 }
 
-BridgeNetwork::Result BridgeNetwork::solve(int nowned, int nall, const double *inv_mass,
-                                           const double *inv_inertia, double *v, double *w, double dt,
-                                           double tol, int maxit, BridgeExchange &ex)
+// D_b = C_b^{-1}/dt + B_b M^{-1} B_b^T from this bridge's two particles alone (unit impulse
+// per frame component, the same masks as apply_inverse_mass), inverted on the active
+// components (the inactive ones decouple as identity and are zeroed in precondition()); a
+// held contact's normal has no C^{-1}/dt term
+void BridgeNetwork::invert_diagonal_blocks(const double *inv_mass, const double *inv_inertia, double dt)
 {
-  if (nowned < 0 || nowned > nall)
-    throw std::invalid_argument("BridgeNetwork::solve: need 0 <= nowned <= nall");
-  for (const Bridge &br : bridges_)
-    if (br.i < 0 || br.j < 0 || br.i >= nall || br.j >= nall)
-      throw std::out_of_range("BridgeNetwork::solve: bridge particle index out of range");
   const std::size_t nb = bridges_.size();
-  Result res;
-
-  // right-hand side B u* (on the active components)
-  gather(v, 3, w, gstar_);
-  const double bb = dot(gstar_, gstar_, ex);
-  if (bb == 0.0) {
-    // nothing moves relative to anything: the exact solution is lambda = 0
-    for (Bridge &br : bridges_)
-      for (int k = 0; k < 3; ++k) br.local[k] = br.lambda[k] = 0.0;
-    gend_ = gstar_;
-    solved_ = true;
-    return res;
-  }
-  const double bnorm = std::sqrt(bb);
-
-  // diagonal blocks D_b = C_b^{-1}/dt + B_b M^{-1} B_b^T, from this bridge's two particles
-  // alone (unit impulse per frame component, the same masks as apply_inverse_mass),
-  // inverted on the active components (the inactive ones decouple as identity and are
-  // zeroed in precondition())
   block_.resize(9 * nb);
   for (std::size_t b = 0; b < nb; ++b) {
     const Bridge &br = bridges_[b];
@@ -238,10 +218,9 @@ BridgeNetwork::Result BridgeNetwork::solve(int nowned, int nall, const double *i
       relative_velocity(br, vi, wi, vj, wj, g);
       for (int k = 0; k < 3; ++k) D(k, c) = g[k];
     }
-    D(0, 0) += 1.0 / (br.cn * dt);
-    for (int k = 1; k < 3; ++k) {
+    for (int k = 0; k < 3; ++k) {
       if (br.active[k]) {
-        D(k, k) += 1.0 / (br.ct * dt);
+        if (resists(br, k)) D(k, k) += 1.0 / (coefficient(br, k) * dt);
       } else {
         D.row(k).setZero();
         D.col(k).setZero();
@@ -252,39 +231,149 @@ BridgeNetwork::Result BridgeNetwork::solve(int nowned, int nall, const double *i
     for (int k = 0; k < 3; ++k)
       for (int c = 0; c < 3; ++c) block_[9 * b + 3 * k + c] = Dinv(k, c);
   }
+}
 
-  // preconditioned conjugate gradients from the warm start
-  x_.resize(3 * nb);
-  for (std::size_t b = 0; b < nb; ++b)
-    for (int k = 0; k < 3; ++k) x_[3 * b + k] = bridges_[b].local[k];
+// CG on (C^{-1}/dt + B M^{-1} B^T) x = B u* from x_ as it is; returns the iterations
+int BridgeNetwork::conjugate_gradients(int nowned, int nall, const double *inv_mass,
+                                       const double *inv_inertia, double dt, double stop, int maxit,
+                                       BridgeExchange &ex)
+{
+  int iterations = 0;
   r_ = gstar_;
   if (dot(x_, x_, ex) > 0.0) {
     apply(x_, q_, nowned, nall, inv_mass, inv_inertia, dt, ex);
     for (std::size_t k = 0; k < r_.size(); ++k) r_[k] -= q_[k];
   }
   double rr = dot(r_, r_, ex);
-  const double stop = tol * tol * bb;
-  if (rr > stop && maxit > 0) {
+  if (!(rr > stop) || maxit <= 0) return 0;
+  precondition(r_, z_);
+  p_ = z_;
+  double rz = dot(r_, z_, ex);
+  while (iterations < maxit) {
+    apply(p_, q_, nowned, nall, inv_mass, inv_inertia, dt, ex);
+    const double pq = dot(p_, q_, ex);
+    if (!(pq > 0.0)) break;  // p = 0 to round-off: nothing left to gain
+    const double alpha = rz / pq;
+    for (std::size_t k = 0; k < x_.size(); ++k) {
+      x_[k] += alpha * p_[k];
+      r_[k] -= alpha * q_[k];
+    }
+    ++iterations;
+    rr = dot(r_, r_, ex);
+    if (rr <= stop) break;
     precondition(r_, z_);
-    p_ = z_;
-    double rz = dot(r_, z_, ex);
-    while (res.iterations < maxit) {
-      apply(p_, q_, nowned, nall, inv_mass, inv_inertia, dt, ex);
-      const double pq = dot(p_, q_, ex);
-      if (!(pq > 0.0)) break;  // p = 0 to round-off: nothing left to gain
-      const double alpha = rz / pq;
-      for (std::size_t k = 0; k < x_.size(); ++k) {
-        x_[k] += alpha * p_[k];
-        r_[k] -= alpha * q_[k];
+    const double rz_new = dot(r_, z_, ex);
+    const double beta = rz_new / rz;
+    rz = rz_new;
+    for (std::size_t k = 0; k < p_.size(); ++k) p_[k] = z_[k] + beta * p_[k];
+  }
+  return iterations;
+}
+
+// One active-set update of the contact bridges from the pass's impulses x_: the end-of-step
+// normal velocity g_n = g_n* - (B M^{-1} B^T x)_n; a free contact approaching faster than
+// 'threshold' is held, a held one pulling (lambda_n < 0) is let go. Returns the number of
+// changes on all processes.
+int BridgeNetwork::update_held_contacts(int nowned, int nall, const double *inv_mass,
+                                        const double *inv_inertia, double threshold,
+                                        BridgeExchange &ex)
+{
+  scatter(x_, nall);
+  ex.reverse_add(work_, 6);
+  apply_inverse_mass(nowned, inv_mass, inv_inertia);
+  ex.forward(work_, 6);
+  int changed = 0;
+  for (std::size_t b = 0; b < bridges_.size(); ++b) {
+    Bridge &br = bridges_[b];
+    if (!br.contact) continue;
+    // the velocity change's normal component in full (gather() drops a free contact alone's)
+    const std::size_t i = 6 * static_cast<std::size_t>(br.i), j = 6 * static_cast<std::size_t>(br.j);
+    double dg[3];
+    relative_velocity(br, &work_[i], &work_[i + 3], &work_[j], &work_[j + 3], dg);
+    const double gn = gn_star_[b] - dg[0];
+    const bool alone = br.cn == 0.0;
+    if (!br.held && gn > threshold) {
+      br.held = true;
+      if (alone) {
+        br.active[0] = true;    // a contact alone enters the system with its g_n*
+        gstar_[3 * b] = gn_star_[b];
       }
-      ++res.iterations;
-      rr = dot(r_, r_, ex);
-      if (rr <= stop) break;
-      precondition(r_, z_);
-      const double rz_new = dot(r_, z_, ex);
-      const double beta = rz_new / rz;
-      rz = rz_new;
-      for (std::size_t k = 0; k < p_.size(); ++k) p_[k] = z_[k] + beta * p_[k];
+      ++changed;
+    } else if (br.held && x_[3 * b] < 0.0) {
+      br.held = false;
+      if (alone) {
+        br.active[0] = false;
+        gstar_[3 * b] = x_[3 * b] = 0.0;
+      }
+      ++changed;
+    }
+  }
+  return static_cast<int>(ex.sum(static_cast<double>(changed)));
+}
+
+BridgeNetwork::Result BridgeNetwork::solve(int nowned, int nall, const double *inv_mass,
+                                           const double *inv_inertia, double *v, double *w, double dt,
+                                           double tol, int maxit, BridgeExchange &ex, int maxpass)
+{
+  if (nowned < 0 || nowned > nall)
+    throw std::invalid_argument("BridgeNetwork::solve: need 0 <= nowned <= nall");
+  for (const Bridge &br : bridges_)
+    if (br.i < 0 || br.j < 0 || br.i >= nall || br.j >= nall)
+      throw std::out_of_range("BridgeNetwork::solve: bridge particle index out of range");
+  const std::size_t nb = bridges_.size();
+  Result res;
+
+  // right-hand side B u* (on the active components)
+  gather(v, 3, w, gstar_);
+  int ncontact = 0;
+  for (const Bridge &br : bridges_)
+    if (br.contact) ++ncontact;
+  const bool contacts = ex.sum(static_cast<double>(ncontact)) > 0.0;
+  double alone_bb = 0.0;
+  if (contacts) {
+    // g_n* of every contact, a contact alone's included (gather leaves it out while
+    // inactive); an approaching contact alone counts in the scale ||B u*|| too, so that a
+    // wet particle pushed onto a dry one with no bridge moving is still stopped
+    gn_star_.assign(nb, 0.0);
+    for (std::size_t b = 0; b < nb; ++b) {
+      const Bridge &br = bridges_[b];
+      if (!br.contact) continue;
+      const std::size_t i = 3 * static_cast<std::size_t>(br.i), j = 3 * static_cast<std::size_t>(br.j);
+      double g[3];
+      relative_velocity(br, v + i, w + i, v + j, w + j, g);
+      gn_star_[b] = g[0];
+      if (br.cn == 0.0 && g[0] > 0.0) alone_bb += g[0] * g[0];
+    }
+  }
+  const double bb = dot(gstar_, gstar_, ex) + (contacts ? ex.sum(alone_bb) : 0.0);
+  if (bb == 0.0) {
+    // nothing moves relative to anything: the exact solution is lambda = 0
+    for (Bridge &br : bridges_)
+      for (int k = 0; k < 3; ++k) br.local[k] = br.lambda[k] = 0.0;
+    gend_ = gstar_;
+    solved_ = true;
+    return res;
+  }
+  const double bnorm = std::sqrt(bb);
+
+  // preconditioned conjugate gradients from the warm start; with contacts, again after
+  // each change of the held set (warm-started from the last pass)
+  x_.resize(3 * nb);
+  for (std::size_t b = 0; b < nb; ++b)
+    for (int k = 0; k < 3; ++k) x_[3 * b + k] = bridges_[b].local[k];
+  const double stop = tol * tol * bb;
+  for (;;) {
+    invert_diagonal_blocks(inv_mass, inv_inertia, dt);
+    const int its = conjugate_gradients(nowned, nall, inv_mass, inv_inertia, dt, stop, maxit, ex);
+    res.iterations += its;
+    if (its >= maxit) res.exhausted = true;
+    ++res.passes;
+    if (!contacts) break;
+    const int changed = update_held_contacts(nowned, nall, inv_mass, inv_inertia, tol * bnorm, ex);
+    if (!changed) break;
+    if (res.passes >= maxpass) {
+      res.settled = false;
+      break;
     }
   }
 
@@ -315,13 +404,17 @@ BridgeNetwork::Result BridgeNetwork::solve(int nowned, int nall, const double *i
     const Bridge &br = bridges_[b];
     for (int k = 0; k < 3; ++k) {
       if (!br.active[k]) continue;
-      const double c = k == 0 ? br.cn : br.ct;
-      const double e = gend_[3 * b + k] - x_[3 * b + k] / (c * dt);
+      const double own = resists(br, k) ? x_[3 * b + k] / (coefficient(br, k) * dt) : 0.0;
+      const double e = gend_[3 * b + k] - own;
       s += e * e;
     }
   }
   res.residual = std::sqrt(ex.sum(s)) / bnorm;
   res.converged = res.residual <= tol;
+  int held = 0;
+  for (const Bridge &br : bridges_)
+    if (br.held) ++held;
+  if (contacts) res.held = static_cast<int>(ex.sum(static_cast<double>(held)));
   solved_ = true;
   return res;
 }

@@ -51,7 +51,26 @@
    velocities) are forwarded, so a ghost's velocity may differ from its owner's by a
    constant (Lees-Edwards images with remapped velocities) and stays consistent. A bridge
    may join a particle to a periodic image of itself (j a ghost of i); the solve is then
-   still right, only its preconditioner block is not exact. */
+   still right, only its preconditioner block is not exact.
+
+   Contacts (optional, per bridge): a bridge marked as a contact (its particles overlap)
+   must not leave them approaching, as a collision with e = 0 would not: g_n <= 0 at the
+   end of the step. Its normal impulse is then the bridge's viscous part plus a contact
+   impulse mu >= 0, with mu g_n = 0:
+
+       lambda_n = dt c_n g_n + mu,   mu >= 0,   g_n <= 0,   mu g_n = 0,
+
+   the optimality conditions of the same quadratic with the constraints g_n <= 0 (convex,
+   so one answer). It is found by an active set over the contact bridges: a solve; then a
+   contact left approaching faster than tol ||B u*|| is held (its row becomes g_n = 0,
+   i.e. the C^{-1}/dt term drops: lambda_n is then all contact impulse), a held contact
+   whose lambda_n pulls (< 0) is let go; repeat, warm-started, until no contact changes
+   (or maxpass solves). Every pass exchanges impulses along bridges only, so momentum is
+   conserved as before.
+
+   A contact without a bridge (cn = ct = 0, e.g. a wet particle overlapping a dry one) has
+   no viscous part: its normal component exists only while it is held (lambda_n = mu), so
+   it exerts nothing unless the solve would leave its pair approaching. */
 
 #ifndef WETAGG_CORE_BRIDGE_NETWORK_H
 #define WETAGG_CORE_BRIDGE_NETWORK_H
@@ -84,11 +103,14 @@ class SerialExchange : public BridgeExchange {
 
 struct Bridge {
   int i, j;                   // particle indices (< nall), i != j
-  double cn, ct;              // coefficients: cn > 0, ct >= 0 (0: no tangential part)
+  double cn, ct;              // coefficients: cn > 0, ct >= 0 (0: no tangential part);
+                              // cn = ct = 0: a contact without a bridge
   double n[3], t1[3], t2[3];  // frame: n from i to j, n x t1 = t2 (n_z = 0: t1 = z x n, t2 = z)
   double ai, aj;              // lever arms, ai + aj = r
   double r;                   // centre distance
   bool active[3];             // components of the impulse that are solved for
+  bool contact;               // the particles overlap: the end may not approach (g_n <= 0)
+  bool held;                  // contact held at g_n = 0 in the current pass
   double local[3];            // impulse on j in the frame (n, t1, t2); exactly 0 if inactive
   double lambda[3];           // the same in xyz: pass it back to add() as the next warm start
 };
@@ -108,15 +130,21 @@ class BridgeNetwork {
   // Adds a bridge between particles i and j at positions xi and xj (unwrapped or imaged
   // so that xj - xi is the true separation) with radii ri and rj; lambda0: warm start, an
   // impulse in xyz (last step's Bridge::lambda), projected onto the bridge's active
-  // components, or nullptr for zero. Throws std::invalid_argument if i == j, r == 0,
-  // cn <= 0 or ct < 0.
+  // components, or nullptr for zero; contact: the particles overlap and may not be left
+  // approaching (header comment); cn = ct = 0 with contact: a contact alone. Throws
+  // std::invalid_argument if i == j, r == 0, ct < 0, cn <= 0 (but for a contact alone) or
+  // a contact alone has ct != 0.
   void add(int i, int j, const double *xi, const double *xj, double ri, double rj, double cn, double ct,
-           const double *lambda0 = nullptr);
+           const double *lambda0 = nullptr, bool contact = false);
 
   struct Result {
     int iterations = 0;     // CG iterations (one operator application each)
     double residual = 0.0;  // final ||B u - C^{-1} lambda/dt|| / ||B u*|| (true, not recursive)
     bool converged = true;  // residual <= tol
+    bool exhausted = false; // a solve used up its maxit iterations
+    int passes = 0;         // CG solves of the contacts' active set (1 without contacts)
+    int held = 0;           // contact bridges held at g_n = 0 at the end (all processes)
+    bool settled = true;    // the active set stopped changing within maxpass solves
   };
 
   // One backward-Euler step of all bridges. inv_mass, inv_inertia (scalar moment): nall
@@ -124,9 +152,11 @@ class BridgeNetwork {
   // particle for all nall particles, ghosts current on entry; on return updated for owned
   // particles and ghosts alike. CG stops when ||residual|| <= tol ||B u*|| (2-norm over
   // all bridges of all processes) or after maxit iterations; if B u* = 0 it returns at
-  // once with lambda = 0. Collective: every process calls it, with its own bridges.
+  // once with lambda = 0. Contact bridges: up to maxpass solves of their active set, each
+  // of up to maxit iterations. Collective: every process calls it, with its own bridges.
   Result solve(int nowned, int nall, const double *inv_mass, const double *inv_inertia, double *v,
-               double *w, double dt, double tol, int maxit, BridgeExchange &exchange);
+               double *w, double dt, double tol, int maxit, BridgeExchange &exchange,
+               int maxpass = 20);
 
   const std::vector<Bridge> &bridges() const { return bridges_; }
 
@@ -146,6 +176,15 @@ class BridgeNetwork {
   void apply(const std::vector<double> &p, std::vector<double> &q, int nowned, int nall,
              const double *inv_mass, const double *inv_inertia, double dt, BridgeExchange &ex);
   void precondition(const std::vector<double> &r, std::vector<double> &z) const;
+  void invert_diagonal_blocks(const double *inv_mass, const double *inv_inertia, double dt);
+  int conjugate_gradients(int nowned, int nall, const double *inv_mass, const double *inv_inertia,
+                          double dt, double stop, int maxit, BridgeExchange &ex);
+  int update_held_contacts(int nowned, int nall, const double *inv_mass, const double *inv_inertia,
+                           double threshold, BridgeExchange &ex);
+  // component k of the bridge has its own resistance term C^{-1}/dt = 1/(c dt) (not a held
+  // contact's normal), with coefficient c
+  static bool resists(const Bridge &br, int k) { return br.active[k] && !(k == 0 && br.held); }
+  static double coefficient(const Bridge &br, int k) { return k == 0 ? br.cn : br.ct; }
   double dot(const std::vector<double> &a, const std::vector<double> &b, BridgeExchange &ex) const;
 
   int dim_;
@@ -154,6 +193,7 @@ class BridgeNetwork {
   std::vector<double> work_;               // 6 per particle: impulses, then velocity changes
   std::vector<double> block_;              // 9 per bridge: inverse of the diagonal block
   std::vector<double> gstar_, gend_;       // 3 per bridge: g before and after the solve
+  std::vector<double> gn_star_;            // 1 per bridge: g_n before the solve (contacts)
   std::vector<double> x_, r_, z_, p_, q_;  // CG vectors, 3 per bridge
 };
 

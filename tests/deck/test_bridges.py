@@ -5,7 +5,9 @@
    bridged cluster (2D and 3D) to round-off, 1 and 2 ranks, newton on and off, and 1 vs 2
    ranks trajectories; 3. rupture on the first step whose gap exceeds s_c; 4. formation
    on the step the gap comes within 'form'; 5. a cluster across the periodic (Lees-Edwards)
-   and processor boundaries, 1 vs 2 ranks; 6. restart; 7. virial; 8. capture of dry disks
+   and processor boundaries, 1 vs 2 ranks; 6. restart; 7. virial; 8. capture of dry disks;
+   9. contacts: the solve does not leave an overlapping bridged pair approaching; 10. nor a
+   wet disk approaching a dry one it overlaps
    (bad input: test_bad_inputs.py)."""
 import math
 import os
@@ -663,6 +665,84 @@ run 1
         c.check(r["f_br[9]"] == 1 and r["v_nwet"] == 4 and r["v_nt2"] == 4 and r["f_br[1]"] == 3,
                 f"capture after restart: count {r['f_br[9]']:.0f}, group {r['v_nwet']:.0f}, type 2 {r['v_nt2']:.0f}, "
                 f"bridges {r['f_br[1]']:.0f}")
+
+
+# 9. Contacts. Three bridged disks in a row (d = m = 1, tau = 0.05, dt = 0.01, form 0.06):
+# A (x = -0.5) and B (0.45) overlap by 0.05, B and C (1.5) are 0.05 apart; C moves towards
+# B at 1. No pair approaches while overlapping, so the collisions do nothing; the bridge
+# solve pushes B through the B-C bridge towards A. With 'contacts yes' (the default) the
+# A-B pair, as a contact, is not left approaching: it ends with v_A = v_B (held, output
+# 10 = 1) and the three disks move as an e = 0 collision plus the B-C bridge would have
+# them: the A-B impulse does no viscous work. With 'contacts no' A-B is left approaching
+# (the creep of doc/fix_binder_bridges.rst). The processor boundary (x = 0, 2 ranks)
+# separates A from B. Momentum -1 either way.
+def contacts_deck(flag, nprocs, dry=False):
+    """the row of three disks; dry: A is not in the fix's group (section 10)"""
+    layout = "processors 2 1 1\n" if nprocs == 2 else ""
+    opt = "" if flag is None else f" contacts {flag}"
+    group = "group wet id 2 3\n" if dry else ""
+    return head(extra=layout) + f"""region box block -6 6 -6 6 -0.5 0.5 units box
+create_box 1 box
+create_atoms 1 single -0.5 0.0 0.0 units box
+create_atoms 1 single 0.45 0.0 0.0 units box
+create_atoms 1 single 1.5 0.0 0.0 units box
+set group all diameter 1.0
+set group all mass 1.0
+set atom 3 vx -1.0
+{group}{tail()}
+fix br {"wet" if dry else "all"} binder/bridges law constant tau 0.05 form 0.06 tolerance 1e-13{opt}
+timestep 0.01
+variable u1 equal vx[1]
+variable u2 equal vx[2]
+variable u3 equal vx[3]
+compute p all reduce sum vx vy
+thermo_style custom step v_u1 v_u2 v_u3 c_p[1] f_br[1] f_br[10]
+thermo_modify norm no format float %.17g
+thermo 1
+run 2
+"""
+
+for flag, nprocs in ((None, 1), ("yes", 2), ("no", 1)):
+    rows = thermo(run_ok(contacts_deck(flag, nprocs), workdir=workdir(), nprocs=nprocs)[0])
+    approach = max(r["v_u1"] - r["v_u2"] for r in rows)
+    drift = max(abs(r["c_p[1]"] + 1.0) for r in rows)
+    held = [r["f_br[10]"] for r in rows]
+    label = f"contacts {flag or 'default (yes)'} on {nprocs} rank(s)"
+    if flag == "no":
+        c.check(approach > 0.05 and all(h == 0 for h in held) and drift < 1e-14,
+                f"{label}: A-B left approaching at {approach:.4f}, none held; momentum drift {drift:.1e}")
+    else:
+        c.check(abs(approach) < 1e-12 and all(h == 1 for h in held) and drift < 1e-14
+                and all(r["f_br[1]"] == 2 for r in rows),
+                f"{label}: A-B approach {approach:.1e} (v_A {rows[-1]['v_u1']:.6f}, v_B {rows[-1]['v_u2']:.6f}, "
+                f"v_C {rows[-1]['v_u3']:.6f}), held {held}; momentum drift {drift:.1e}")
+
+
+# 10. A contact without a bridge: the same row, but A is dry (not in the fix's group, so
+# no A-B bridge; ID 1, so the dry atom holds the pair). The bridge solve pushes B onto A;
+# with contacts yes the pair ends at zero approach (output 10 = 1: one contact held) and A
+# is pushed along, with contacts no the setup's solve leaves B approaching A and A still
+# (the next step's collisions then stop the pair, after the drift moved it deeper). Momentum
+# -1 either way; 1 rank and 2 (A and B on different ranks).
+for flag, nprocs in (("yes", 1), ("yes", 2), ("no", 1)):
+    rows = thermo(run_ok(contacts_deck(flag, nprocs, dry=True), workdir=workdir(), nprocs=nprocs)[0])
+    approach = max(r["v_u1"] - r["v_u2"] for r in rows)
+    drift = max(abs(r["c_p[1]"] + 1.0) for r in rows)
+    held = [r["f_br[10]"] for r in rows]
+    label = f"dry-wet contact, contacts {flag} on {nprocs} rank(s)"
+    one_bridge = all(r["f_br[1]"] == 1 for r in rows)
+    if flag == "no":
+        # (at setup: from step 1 on the collisions see the pair approaching and stop it)
+        first = rows[0]["v_u1"] - rows[0]["v_u2"]
+        c.check(first > 0.05 and rows[0]["v_u1"] == 0.0 and all(h == 0 for h in held)
+                and drift < 1e-14 and one_bridge,
+                f"{label}: after the setup solve B approaches the dry A at {first:.4f}, A still; "
+                f"momentum drift {drift:.1e}")
+    else:
+        c.check(abs(approach) < 1e-12 and rows[-1]["v_u1"] < -0.05 and all(h == 1 for h in held)
+                and drift < 1e-14 and one_bridge,
+                f"{label}: approach {approach:.1e} (v_A {rows[-1]['v_u1']:.6f}, v_B {rows[-1]['v_u2']:.6f}, "
+                f"v_C {rows[-1]['v_u3']:.6f}), held {held}; momentum drift {drift:.1e}")
 
 
 c.finish()

@@ -136,7 +136,7 @@ Vec3 relative_velocity(const Particles &P, const Link &l)
 }
 
 void build(BridgeNetwork &net, const Particles &P, const std::vector<Link> &links,
-           const std::vector<Vec3> *warm = nullptr)
+           const std::vector<Vec3> *warm = nullptr, const std::vector<bool> *contact = nullptr)
 {
   net.clear();
   for (std::size_t b = 0; b < links.size(); ++b) {
@@ -144,7 +144,7 @@ void build(BridgeNetwork &net, const Particles &P, const std::vector<Link> &link
     Vec3 xj;
     for (int k = 0; k < 3; ++k) xj[k] = P.x[3 * l.j + k] + l.shift[k];
     net.add(l.i, l.j, &P.x[3 * l.i], xj.data(), P.R[l.i], P.R[l.j], l.cn, l.ct,
-            warm ? (*warm)[b].data() : nullptr);
+            warm ? (*warm)[b].data() : nullptr, contact ? bool((*contact)[b]) : false);
   }
 }
 
@@ -964,6 +964,228 @@ TEST(BridgeNetwork, CentralOnlyNetwork)
   EXPECT_NEAR(dot(g, G.n), dot(g0, G.n) / (1.0 + 50.0 / mred), 1e-15);
   for (int k = 0; k < 3; ++k)
     EXPECT_NEAR(g[k] - dot(g, G.n) * G.n[k], g0[k] - dot(g0, G.n) * G.n[k], 1e-15);
+}
+
+// ---------------------------------------------------------------------------------------
+// 5. Contacts: overlapping bridged pairs are not left approaching
+
+// An overlapping pair approaching with g0: the bridge alone would leave g0/(1 + dt c/m_red);
+// as a contact it stops, exactly as an e = 0 collision: g_n = 0, lambda_n = m_red g0.
+// Apart, a contact acts as a plain bridge (bit for bit).
+TEST(BridgeNetwork, ContactPairStopsLikeAnInelasticCollision)
+{
+  for (const double g0 : {1.0, -1.0}) {
+    Particles P;
+    P.dim = 2;
+    P.add({0.0, 0.0, 0.0}, 0.5, 1.0, 0.125);
+    P.add({0.9, 0.0, 0.0}, 0.5, 2.0, 0.25);
+    P.v = {g0, 0.3, 0.0, 0.0, 0.0, 0.0};
+    Particles Q = P;
+    const Link l{0, 1, {0.0, 0.0, 0.0}, 40.0, 20.0};
+    const std::vector<bool> contact{true};
+    SerialExchange ex;
+    BridgeNetwork net(2), plain(2);
+    build(net, P, {l}, nullptr, &contact);
+    build(plain, Q, {l});
+    const BridgeNetwork::Result res =
+        net.solve(2, 2, P.im.data(), P.iI.data(), P.v.data(), P.w.data(), 1.0, 1e-14, 20, ex);
+    plain.solve(2, 2, Q.im.data(), Q.iI.data(), Q.v.data(), Q.w.data(), 1.0, 1e-14, 20, ex);
+    const double mred = 2.0 / 3.0;
+    if (g0 > 0.0) {
+      EXPECT_EQ(res.held, 1);
+      EXPECT_EQ(res.passes, 2);
+      EXPECT_NEAR(relative_velocity(P, l)[0], 0.0, 1e-14);
+      EXPECT_NEAR(net.bridges()[0].local[0], mred * g0, 1e-14);
+      EXPECT_NEAR(relative_velocity(Q, l)[0], g0 / (1.0 + 40.0 / mred), 1e-14);
+      // the tangential bridge acts as without the contact (2D: spin and v_y, decoupled)
+      EXPECT_NEAR(net.bridges()[0].local[1], plain.bridges()[0].local[1], 1e-14);
+    } else {
+      EXPECT_EQ(res.held, 0);
+      EXPECT_EQ(res.passes, 1);
+      EXPECT_EQ(P.v, Q.v);
+      EXPECT_EQ(P.w, Q.w);
+    }
+    EXPECT_NEAR(P.momentum()[0], g0, 1e-15);
+    std::printf("[contact pair] g0 %+g: end g_n %.2e (plain bridge %.4f), lambda_n %.6f, %d passes\n", g0,
+                relative_velocity(P, l)[0], relative_velocity(Q, l)[0], net.bridges()[0].local[0],
+                res.passes);
+  }
+}
+
+// A contact alone (no bridge): dry D overlaps wet W1, bridged to W2 at a gap. W2 pushed
+// towards W1 pushes W1 into D through the bridge; the contact then makes D and W1 end with
+// the same normal velocity, with a pushing impulse. W2 moving away: D is left exactly as it
+// was (the contact never acts).
+TEST(BridgeNetwork, ContactWithoutBridgeActsOnlyWhenPushed)
+{
+  for (const double u : {-1.0, 1.0}) {
+    Particles P;
+    P.dim = 2;
+    P.add({-0.95, 0.0, 0.0}, 0.5, 1.0, 0.125);    // D
+    P.add({0.0, 0.0, 0.0}, 0.5, 1.0, 0.125);      // W1
+    P.add({1.05, 0.0, 0.0}, 0.5, 1.0, 0.125);     // W2
+    P.v = {0.0, 0.2, 0.0, 0.0, 0.0, 0.0, u, 0.0, 0.0};
+    const std::vector<Link> links{{0, 1, {0.0, 0.0, 0.0}, 0.0, 0.0}, {1, 2, {0.0, 0.0, 0.0}, 40.0, 10.0}};
+    const std::vector<bool> contact{true, false};
+    const Particles before = P;
+    BridgeNetwork net(2);
+    build(net, P, links, nullptr, &contact);
+    SerialExchange ex;
+    const BridgeNetwork::Result res =
+        net.solve(3, 3, P.im.data(), P.iI.data(), P.v.data(), P.w.data(), 1.0, 1e-14, 50, ex);
+    EXPECT_NEAR(P.momentum()[0], u, 1e-15);
+    EXPECT_NEAR(P.momentum()[1], 0.2, 1e-15);
+    if (u < 0.0) {
+      EXPECT_EQ(res.held, 1);
+      EXPECT_NEAR(P.v[0], P.v[3], 1e-14);
+      EXPECT_LT(P.v[0], -0.1);
+      EXPECT_GT(net.bridges()[0].local[0], 0.1);
+      EXPECT_EQ(P.v[1], 0.2);    // frictionless: the tangential motion of D is untouched
+    } else {
+      EXPECT_EQ(res.held, 0);
+      EXPECT_EQ(net.bridges()[0].local[0], 0.0);
+      for (int k = 0; k < 3; ++k) EXPECT_EQ(P.v[k], before.v[k]);
+    }
+    std::printf("[contact alone] W2 at %+g: v_D %.6f, v_W1 %.6f, v_W2 %.6f, contact impulse %.6f, %d passes\n", u,
+                P.v[0], P.v[3], P.v[6], net.bridges()[0].local[0], res.passes);
+  }
+}
+
+// The same with nothing else in the network: a wet particle pushed onto a dry one, no
+// bridge moving. The contact alone is the only constraint and must still stop the pair
+// (an inelastic collision of the two: common normal velocity, momentum conserved).
+TEST(BridgeNetwork, ContactAloneStopsAPairWithoutBridges)
+{
+  Particles P;
+  P.dim = 3;
+  P.add({0.0, 0.0, 0.0}, 0.5, 1.0, 0.1);
+  P.add({0.95, 0.0, 0.0}, 0.5, 3.0, 0.3);
+  P.v = {0.4, 0.1, 0.0, -0.2, 0.0, 0.0};
+  const std::vector<Link> links{{0, 1, {0.0, 0.0, 0.0}, 0.0, 0.0}};
+  const std::vector<bool> contact{true};
+  BridgeNetwork net(3);
+  build(net, P, links, nullptr, &contact);
+  SerialExchange ex;
+  const BridgeNetwork::Result res =
+      net.solve(2, 2, P.im.data(), P.iI.data(), P.v.data(), P.w.data(), 1.0, 1e-14, 50, ex);
+  EXPECT_EQ(res.held, 1);
+  const double common = (1.0 * 0.4 + 3.0 * -0.2) / 4.0;    // perfectly inelastic along x
+  EXPECT_NEAR(P.v[0], common, 1e-14);
+  EXPECT_NEAR(P.v[3], common, 1e-14);
+  EXPECT_EQ(P.v[1], 0.1);    // frictionless
+  EXPECT_NEAR(net.bridges()[0].local[0], 3.0 * (common + 0.2), 1e-14);
+  // the energy removed is the collision's loss, reported as dissipation
+  const double loss = 0.5 * (1.0 * 0.4 * 0.4 + 3.0 * 0.2 * 0.2) - 0.5 * 4.0 * common * common;
+  EXPECT_NEAR(net.dissipation(), loss, 1e-14);
+}
+
+// A random cluster with its overlapping pairs as contacts: the answer satisfies the
+// complementarity conditions of the header (no contact approaches beyond the tolerance, no
+// contact impulse pulls, the two are complementary, the other bridges keep lambda = dt C g),
+// conserves momentum and angular momentum to round-off and does not create energy; 1 and
+// 2 "ranks" agree.
+void contact_cluster_checks(int dim)
+{
+  Cluster c = make_cluster(dim, 4321u + dim);
+  const int N = c.P.n();
+  const double dt = 1.0, tol = 1e-10;
+  // push the particles together towards the cluster's centre, so that contacts approach
+  Vec3 centre{0.0, 0.0, 0.0};
+  for (int p = 0; p < N; ++p)
+    for (int k = 0; k < 3; ++k) centre[k] += c.P.x[3 * p + k] / N;
+  for (int p = 0; p < N; ++p)
+    for (int k = 0; k < dim; ++k) c.P.v[3 * p + k] += 0.5 * (centre[k] - c.P.x[3 * p + k]);
+  std::vector<bool> contact(c.links.size());
+  int ncontact = 0;
+  for (std::size_t b = 0; b < c.links.size(); ++b) {
+    const Link &l = c.links[b];
+    Vec3 d;
+    for (int k = 0; k < 3; ++k) d[k] = c.P.x[3 * l.j + k] - c.P.x[3 * l.i + k];
+    contact[b] = norm(d) < c.P.R[l.i] + c.P.R[l.j];
+    ncontact += contact[b];
+  }
+  ASSERT_GT(ncontact, 10);
+  // every fourth contact is a contact alone (no bridge: a wet particle on a dry one)
+  int alone = 0;
+  for (std::size_t b = 0; b < c.links.size(); ++b)
+    if (contact[b] && b % 4 == 0) {
+      c.links[b].cn = c.links[b].ct = 0.0;
+      ++alone;
+    }
+
+  SerialExchange ex;
+  Particles Q = c.P;
+  BridgeNetwork plain(dim);
+  std::vector<Link> bridged;    // without the contacts alone
+  for (std::size_t b = 0; b < c.links.size(); ++b)
+    if (c.links[b].cn > 0.0) bridged.push_back(c.links[b]);
+  build(plain, Q, bridged);
+  plain.solve(N, N, Q.im.data(), Q.iI.data(), Q.v.data(), Q.w.data(), dt, tol, 1000, ex);
+  int approaching = 0;
+  for (std::size_t b = 0; b < c.links.size(); ++b)
+    if (contact[b] && dot(relative_velocity(Q, c.links[b]), geometry(Q, c.links[b]).n) > 1e-6) ++approaching;
+  ASSERT_GT(approaching, 3);    // without contacts the solve leaves some approaching
+
+  Particles P = c.P;
+  const Vec3 p0 = P.momentum(), L0 = P.angular_momentum();
+  const double ke0 = P.kinetic();
+  double gscale = 0.0;
+  for (const Link &l : c.links) gscale = std::max(gscale, norm(relative_velocity(P, l)));
+  BridgeNetwork net(dim);
+  build(net, P, c.links, nullptr, &contact);
+  const BridgeNetwork::Result res =
+      net.solve(N, N, P.im.data(), P.iI.data(), P.v.data(), P.w.data(), dt, tol, 1000, ex);
+  EXPECT_TRUE(res.converged);
+  EXPECT_TRUE(res.settled);
+  EXPECT_GE(res.held, approaching / 2);
+
+  const Vec3 p = P.momentum(), L = P.angular_momentum();
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_NEAR(p[k], p0[k], 1e-12 * P.momentum_scale());
+    EXPECT_NEAR(L[k], L0[k], 1e-12 * P.angular_scale());
+  }
+  EXPECT_LT(P.kinetic(), ke0);
+  EXPECT_NEAR(P.kinetic() - ke0, -net.dissipation(), 1e-12 * ke0);
+
+  int held = 0;
+  double worst_gn = -1e300, worst_mu = 1e300, worst_product = 0.0, worst_res = 0.0;
+  for (std::size_t b = 0; b < c.links.size(); ++b) {
+    const Link &l = c.links[b];
+    const Bridge &br = net.bridges()[b];
+    const double gn = dot(relative_velocity(P, l), geometry(P, l).n);
+    const double viscous = dt * l.cn * gn;
+    if (contact[b]) {
+      held += br.held;
+      if (l.cn == 0.0 && !br.held) EXPECT_EQ(br.local[0], 0.0);    // a free contact alone: nothing
+      if (l.cn == 0.0) EXPECT_EQ(br.local[1], 0.0);
+      const double mu = br.local[0] - (br.held ? 0.0 : viscous);
+      worst_gn = std::max(worst_gn, gn);
+      if (br.held) worst_mu = std::min(worst_mu, mu);
+      worst_product = std::max(worst_product, std::fabs(mu * gn));
+      if (br.held) EXPECT_NEAR(gn, 0.0, 1e-8 * gscale);
+    } else {
+      worst_res = std::max(worst_res, std::fabs(br.local[0] - viscous));
+    }
+  }
+  EXPECT_EQ(held, res.held);
+  EXPECT_LE(worst_gn, 1e-8 * gscale);          // nothing approaches beyond the tolerance
+  EXPECT_GE(worst_mu, 0.0);                    // no held contact pulls
+  EXPECT_LE(worst_product, 1e-8 * gscale * gscale * 40.0);
+  EXPECT_LE(worst_res, 1e-7 * gscale * 80.0);  // lambda_n = dt c_n g_n elsewhere
+  std::printf("[contact cluster %dD] %d contacts (%d without bridge), %d approaching without them, %d "
+              "held; %d passes, %d iterations; worst g_n %.2e, least mu %.3e, |mu g_n| %.2e\n",
+              dim, ncontact, alone, approaching, res.held, res.passes, res.iterations, worst_gn, worst_mu,
+              worst_product);
+}
+
+TEST(BridgeNetwork, ContactCluster2D)
+{
+  contact_cluster_checks(2);
+}
+
+TEST(BridgeNetwork, ContactCluster3D)
+{
+  contact_cluster_checks(3);
 }
 
 // ---------------------------------------------------------------------------------------
