@@ -64,6 +64,7 @@ class FixBinderBridges : public Fix {
   void reverse_add(std::vector<double> &data, int width);
   void forward(std::vector<double> &data, int width);
   double sum(double local);
+  double max(double local);
 
   // read-only view of the topology (compute fragments): owned atom i holds bridge_count(i)
   // bridges, to the atoms with IDs bridge_partners(i)[0 .. count-1], all larger than its
@@ -100,6 +101,7 @@ class FixBinderBridges : public Fix {
     void reverse_add(std::vector<double> &data, int width) override { fix->reverse_add(data, width); }
     void forward(std::vector<double> &data, int width) override { fix->forward(data, width); }
     double sum(double local) override { return fix->sum(local); }
+    double max(double local) override { return fix->max(local); }
 
    private:
     FixBinderBridges *fix;
@@ -140,7 +142,6 @@ class FixBinderBridges : public Fix {
   int last_iterations;     // CG iterations of the last solve
   double last_residual;    // its relative residual
   int last_held;           // contact bridges held at zero approach in the last solve
-  bool warned_contacts;    // an unsettled contact set reported in this run
   bigint last_solve_step;  // step of the last solve (-1: none yet)
   int initialised;         // the initial bridges were made
   bool warned;             // non-convergence reported in this run

@@ -2,7 +2,9 @@
 
 #include <Eigen/Dense>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace wetagg {
@@ -111,9 +113,9 @@ void BridgeNetwork::add(int i, int j, const double *xi, const double *xj, double
 // work_ <- B^T lam on every particle, owned or ghost: (L, a_i K) on i and (-L, a_j K) on j.
 // The velocities change by -M^{-1} of it: impulse -L and angular impulse -a_i K on i, +L and
 // -a_j K on j. Equal and opposite, with moments that balance (see the header).
-void BridgeNetwork::scatter(const std::vector<double> &lam, int nall)
+void BridgeNetwork::scatter(const std::vector<double> &lam)
 {
-  work_.assign(6 * static_cast<std::size_t>(nall), 0.0);
+  for (const int p : rows_) std::fill_n(&work_[6 * static_cast<std::size_t>(p)], 6, 0.0);
   for (std::size_t b = 0; b < bridges_.size(); ++b) {
     const Bridge &br = bridges_[b];
     double L[3], K[3];
@@ -132,7 +134,8 @@ void BridgeNetwork::scatter(const std::vector<double> &lam, int nall)
 // M^{-1} on the owned rows of work_. In 2D only v_x, v_y and w_z move.
 void BridgeNetwork::apply_inverse_mass(int nowned, const double *inv_mass, const double *inv_inertia)
 {
-  for (int p = 0; p < nowned; ++p) {
+  for (const int p : rows_) {
+    if (p >= nowned) break;    // rows_ is ascending: the ghosts come last
     double *row = &work_[6 * static_cast<std::size_t>(p)];
     for (int k = 0; k < 3; ++k) {
       row[k] *= inv_mass[p];
@@ -140,6 +143,27 @@ void BridgeNetwork::apply_inverse_mass(int nowned, const double *inv_mass, const
     }
     if (dim_ == 2) row[2] = row[3] = row[4] = 0.0;
   }
+}
+
+// The particles whose rows of work_ an operator application can make nonzero: the ends of
+// this process's bridges, the owners of ghost ends (through reverse_add, possibly bridged
+// only on another process) and the ghosts of those owners (through forward). Marked by one
+// exchange of a marker; work_ is then sized for all nall particles and zero, and the
+// operator only ever touches these rows, so its cost no longer grows with the particles
+// that have no bridge (the granular phase around an agglomerate).
+void BridgeNetwork::find_rows(int nall, BridgeExchange &ex)
+{
+  work_.assign(6 * static_cast<std::size_t>(nall), 0.0);
+  for (const Bridge &br : bridges_) {
+    work_[6 * static_cast<std::size_t>(br.i)] = 1.0;
+    work_[6 * static_cast<std::size_t>(br.j)] = 1.0;
+  }
+  ex.reverse_add(work_, 6);
+  ex.forward(work_, 6);
+  rows_.clear();
+  for (int p = 0; p < nall; ++p)
+    if (work_[6 * static_cast<std::size_t>(p)] != 0.0) rows_.push_back(p);
+  for (const int p : rows_) std::fill_n(&work_[6 * static_cast<std::size_t>(p)], 6, 0.0);
 }
 
 void BridgeNetwork::gather(const double *v, int stride, const double *w, std::vector<double> &g) const
@@ -156,15 +180,11 @@ void BridgeNetwork::gather(const double *v, int stride, const double *w, std::ve
 }
 
 // q = (C^{-1}/dt + B M^{-1} B^T) p on the active components
-void BridgeNetwork::apply(const std::vector<double> &p, std::vector<double> &q, int nowned, int nall,
+void BridgeNetwork::apply(const std::vector<double> &p, std::vector<double> &q, int nowned,
                           const double *inv_mass, const double *inv_inertia, double dt,
                           BridgeExchange &ex)
 {
-  scatter(p, nall);
-  ex.reverse_add(work_, 6);
-  apply_inverse_mass(nowned, inv_mass, inv_inertia);
-  ex.forward(work_, 6);
-  gather(work_.data(), 6, work_.data() + 3, q);
+  apply_network(p, q, nowned, inv_mass, inv_inertia, ex);
   for (std::size_t b = 0; b < bridges_.size(); ++b) {
     const Bridge &br = bridges_[b];
     for (int k = 0; k < 3; ++k)
@@ -234,14 +254,14 @@ void BridgeNetwork::invert_diagonal_blocks(const double *inv_mass, const double 
 }
 
 // CG on (C^{-1}/dt + B M^{-1} B^T) x = B u* from x_ as it is; returns the iterations
-int BridgeNetwork::conjugate_gradients(int nowned, int nall, const double *inv_mass,
+int BridgeNetwork::conjugate_gradients(int nowned, const double *inv_mass,
                                        const double *inv_inertia, double dt, double stop, int maxit,
                                        BridgeExchange &ex)
 {
   int iterations = 0;
   r_ = gstar_;
   if (dot(x_, x_, ex) > 0.0) {
-    apply(x_, q_, nowned, nall, inv_mass, inv_inertia, dt, ex);
+    apply(x_, q_, nowned, inv_mass, inv_inertia, dt, ex);
     for (std::size_t k = 0; k < r_.size(); ++k) r_[k] -= q_[k];
   }
   double rr = dot(r_, r_, ex);
@@ -250,7 +270,7 @@ int BridgeNetwork::conjugate_gradients(int nowned, int nall, const double *inv_m
   p_ = z_;
   double rz = dot(r_, z_, ex);
   while (iterations < maxit) {
-    apply(p_, q_, nowned, nall, inv_mass, inv_inertia, dt, ex);
+    apply(p_, q_, nowned, inv_mass, inv_inertia, dt, ex);
     const double pq = dot(p_, q_, ex);
     if (!(pq > 0.0)) break;  // p = 0 to round-off: nothing left to gain
     const double alpha = rz / pq;
@@ -270,50 +290,173 @@ int BridgeNetwork::conjugate_gradients(int nowned, int nall, const double *inv_m
   return iterations;
 }
 
-// One active-set update of the contact bridges from the pass's impulses x_: the end-of-step
-// normal velocity g_n = g_n* - (B M^{-1} B^T x)_n; a free contact approaching faster than
-// 'threshold' is held, a held one pulling (lambda_n < 0) is let go. Returns the number of
-// changes on all processes.
-int BridgeNetwork::update_held_contacts(int nowned, int nall, const double *inv_mass,
-                                        const double *inv_inertia, double threshold,
-                                        BridgeExchange &ex)
+// The contact solve (header: "Contacts"). The impulses minimise the convex, piecewise
+// quadratic dual
+//
+//     f(x) = 1/2 x^T A x - x^T g* + sum_k h_k(x_k),     A = B M^{-1} B^T,
+//
+// h_k = x^2/(2 c dt) for a component with its own resistance, for a contact's normal only
+// on x < 0 (a pushing contact impulse costs nothing: the contact holds), and for a contact
+// alone's normal 0 with the bound x >= 0. The minimiser satisfies the complementarity
+// conditions; a contact is held where x_n > 0. Preconditioned nonlinear conjugate
+// gradients (Polak-Ribiere+) with an exact line search: along a direction p the derivative
+// of f is monotone and piecewise linear in the step, so a few safeguarded Newton steps on
+// it (one global sum each, no operator application) find its root; a contact alone that
+// would cross zero stops the step there and the search restarts from the gradient. Once
+// the signs stop changing this is linear CG on the held system. Returns the iterations.
+namespace {
+// h_k''(y): the resistance 1/(c dt) of component k at impulse y, 0 where it has none (a
+// component without a coefficient, a contact's normal while it pushes)
+inline double resistance(const Bridge &br, int k, double y, double dt)
 {
-  scatter(x_, nall);
+  const double c = k == 0 ? br.cn : br.ct;
+  return c > 0.0 && !(k == 0 && br.contact && y >= 0.0) ? 1.0 / (c * dt) : 0.0;
+}
+}    // namespace
+
+// q = B M^{-1} B^T p on the active components (apply() without the resistance terms)
+void BridgeNetwork::apply_network(const std::vector<double> &p, std::vector<double> &q, int nowned,
+                                  const double *inv_mass, const double *inv_inertia, BridgeExchange &ex)
+{
+  scatter(p);
   ex.reverse_add(work_, 6);
   apply_inverse_mass(nowned, inv_mass, inv_inertia);
   ex.forward(work_, 6);
-  int changed = 0;
-  for (std::size_t b = 0; b < bridges_.size(); ++b) {
-    Bridge &br = bridges_[b];
-    if (!br.contact) continue;
-    // the velocity change's normal component in full (gather() drops a free contact alone's)
-    const std::size_t i = 6 * static_cast<std::size_t>(br.i), j = 6 * static_cast<std::size_t>(br.j);
-    double dg[3];
-    relative_velocity(br, &work_[i], &work_[i + 3], &work_[j], &work_[j + 3], dg);
-    const double gn = gn_star_[b] - dg[0];
-    const bool alone = br.cn == 0.0;
-    if (!br.held && gn > threshold) {
-      br.held = true;
-      if (alone) {
-        br.active[0] = true;    // a contact alone enters the system with its g_n*
-        gstar_[3 * b] = gn_star_[b];
+  gather(work_.data(), 6, work_.data() + 3, q);
+}
+
+int BridgeNetwork::contact_gradients(int nowned, const double *inv_mass,
+                                     const double *inv_inertia, double dt, double stop, int maxit,
+                                     BridgeExchange &ex)
+{
+  const std::size_t n = x_.size(), nb = bridges_.size();
+  // a contact alone's normal impulse is bounded below by 0
+  auto bounded = [&](std::size_t b) { return bridges_[b].contact && bridges_[b].cn == 0.0; };
+  for (std::size_t b = 0; b < nb; ++b)
+    if (bounded(b) && x_[3 * b] < 0.0) x_[3 * b] = 0.0;
+  // resistances: soft_ of the components that always have one, soft_normal_ of a contact's
+  // normal (only while it pulls), kinked_ the indices of those normals
+  soft_.assign(n, 0.0);
+  soft_normal_.assign(nb, 0.0);
+  kinked_.clear();
+  for (std::size_t b = 0; b < nb; ++b) {
+    const Bridge &br = bridges_[b];
+    for (int k = 0; k < 3; ++k) {
+      const double c = coefficient(br, k);
+      if (!br.active[k] || !(c > 0.0)) continue;
+      if (k == 0 && br.contact) {
+        soft_normal_[b] = 1.0 / (c * dt);
+        kinked_.push_back(3 * b);
+      } else {
+        soft_[3 * b + k] = 1.0 / (c * dt);
       }
-      ++changed;
-    } else if (br.held && x_[3 * b] < 0.0) {
-      br.held = false;
-      if (alone) {
-        br.active[0] = false;
-        gstar_[3 * b] = x_[3 * b] = 0.0;
-      }
-      ++changed;
     }
   }
-  return static_cast<int>(ex.sum(static_cast<double>(changed)));
+  // ga = g* - A x: the end-of-step relative velocities of the current impulses
+  std::vector<double> ga(gstar_), r(n), old_r(n);
+  if (dot(x_, x_, ex) > 0.0) {
+    apply_network(x_, q_, nowned, inv_mass, inv_inertia, ex);
+    for (std::size_t k = 0; k < n; ++k) ga[k] -= q_[k];
+  }
+  // r = -grad f, with a contact alone at its bound and pushed into it left out
+  auto descent = [&]() {
+    double rr = 0.0;
+    for (std::size_t b = 0; b < nb; ++b)
+      for (int k = 0; k < 3; ++k) {
+        const std::size_t m = 3 * b + k;
+        r[m] = bridges_[b].active[k] ? ga[m] - resistance(bridges_[b], k, x_[m], dt) * x_[m] : 0.0;
+        if (k == 0 && bounded(b) && x_[m] <= 0.0 && r[m] < 0.0) r[m] = 0.0;
+        rr += r[m] * r[m];
+      }
+    return ex.sum(rr);
+  };
+  double rr = descent();
+  if (!(rr > stop) || maxit <= 0) return 0;
+  precondition(r, z_);
+  p_ = z_;
+  double rz = dot(r, z_, ex);
+  int iterations = 0;
+  while (iterations < maxit) {
+    apply_network(p_, q_, nowned, inv_mass, inv_inertia, ex);
+    // the largest step before a contact alone reaches its bound (as -max of -step)
+    double bound = -std::numeric_limits<double>::max();
+    for (std::size_t b = 0; b < nb; ++b)
+      if (bounded(b) && p_[3 * b] < 0.0) bound = std::max(bound, x_[3 * b] / p_[3 * b]);
+    const double amax = -ex.max(bound);
+    // phi'(a) = a p.q - p.ga + sum_k p_k h'_k(x_k + a p_k), monotone and piecewise linear
+    // in a: linear in the components that always resist, kinked at y = 0 in the contact
+    // normals; its root by safeguarded Newton steps, bracketed in [lo, hi]
+    double pq = 0.0, pg = 0.0, px = 0.0, pp = 0.0;
+    for (std::size_t k = 0; k < n; ++k) {
+      pq += p_[k] * q_[k];
+      pg += p_[k] * ga[k];
+      px += p_[k] * soft_[k] * x_[k];
+      pp += p_[k] * soft_[k] * p_[k];
+    }
+    pq = ex.sum(pq);
+    pg = ex.sum(pg);
+    px = ex.sum(px);
+    pp = ex.sum(pp);
+    auto derivative = [&](double a, double &slope) {
+      double h = 0.0, c = 0.0;
+      for (const std::size_t m : kinked_) {
+        const double y = x_[m] + a * p_[m];
+        if (!(y < 0.0)) continue;
+        const double s = soft_normal_[m / 3];
+        h += p_[m] * s * y;
+        c += p_[m] * s * p_[m];
+      }
+      h = ex.sum(h);
+      slope = pq + pp + ex.sum(c);
+      return a * (pq + pp) - pg + px + h;
+    };
+    double slope = 0.0;
+    double d = derivative(0.0, slope);
+    if (!(d < 0.0) || !(slope > 0.0)) break;    // no descent left (p = 0 to round-off)
+    const double scale = std::fabs(d);
+    double lo = 0.0, hi = amax, a = 0.0;
+    for (int newton = 0; newton < 50; ++newton) {
+      double next = a - d / slope;
+      if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
+      if (!std::isfinite(next)) break;
+      a = next;
+      d = derivative(a, slope);
+      if (d < 0.0)
+        lo = a;
+      else
+        hi = a;
+      // (within one linear piece a Newton step is exact to round-off)
+      if (std::fabs(d) <= 1e-12 * scale || hi - lo <= 1e-15 * hi) break;
+    }
+    const bool stopped = d < 0.0 && !(a < amax);    // a contact alone reached its bound
+    if (stopped) a = amax;
+    for (std::size_t k = 0; k < n; ++k) {
+      x_[k] += a * p_[k];
+      ga[k] -= a * q_[k];
+    }
+    if (stopped)
+      for (std::size_t b = 0; b < nb; ++b)
+        if (bounded(b) && x_[3 * b] < 0.0) x_[3 * b] = 0.0;
+    ++iterations;
+    old_r = r;
+    rr = descent();
+    if (rr <= stop) break;
+    precondition(r, z_);
+    double num = 0.0;
+    for (std::size_t k = 0; k < n; ++k) num += z_[k] * (r[k] - old_r[k]);
+    num = ex.sum(num);
+    const double beta = stopped ? 0.0 : std::max(0.0, num / rz);    // Polak-Ribiere+
+    rz = dot(r, z_, ex);
+    for (std::size_t k = 0; k < n; ++k) p_[k] = z_[k] + beta * p_[k];
+    for (std::size_t b = 0; b < nb; ++b)
+      if (bounded(b) && x_[3 * b] <= 0.0 && p_[3 * b] < 0.0) p_[3 * b] = 0.0;
+  }
+  return iterations;
 }
 
 BridgeNetwork::Result BridgeNetwork::solve(int nowned, int nall, const double *inv_mass,
                                            const double *inv_inertia, double *v, double *w, double dt,
-                                           double tol, int maxit, BridgeExchange &ex, int maxpass)
+                                           double tol, int maxit, BridgeExchange &ex)
 {
   if (nowned < 0 || nowned > nall)
     throw std::invalid_argument("BridgeNetwork::solve: need 0 <= nowned <= nall");
@@ -356,33 +499,46 @@ BridgeNetwork::Result BridgeNetwork::solve(int nowned, int nall, const double *i
   }
   const double bnorm = std::sqrt(bb);
 
-  // preconditioned conjugate gradients from the warm start; with contacts, again after
-  // each change of the held set (warm-started from the last pass)
+  // preconditioned conjugate gradients from the warm start; with contacts their nonlinear
+  // version, with the preconditioner's blocks set from the warm start's signs (a contact
+  // pushing then is taken as held) and a contact alone's normal as an unknown
+  find_rows(nall, ex);
   x_.resize(3 * nb);
   for (std::size_t b = 0; b < nb; ++b)
     for (int k = 0; k < 3; ++k) x_[3 * b + k] = bridges_[b].local[k];
-  const double stop = tol * tol * bb;
-  for (;;) {
-    invert_diagonal_blocks(inv_mass, inv_inertia, dt);
-    const int its = conjugate_gradients(nowned, nall, inv_mass, inv_inertia, dt, stop, maxit, ex);
-    res.iterations += its;
-    if (its >= maxit) res.exhausted = true;
-    ++res.passes;
-    if (!contacts) break;
-    const int changed = update_held_contacts(nowned, nall, inv_mass, inv_inertia, tol * bnorm, ex);
-    if (!changed) break;
-    if (res.passes >= maxpass) {
-      res.settled = false;
-      break;
+  if (contacts)
+    for (std::size_t b = 0; b < nb; ++b) {
+      Bridge &br = bridges_[b];
+      if (!br.contact) continue;
+      br.held = br.cn == 0.0 || br.local[0] > 0.0;
+      if (br.cn == 0.0) {
+        br.active[0] = true;
+        gstar_[3 * b] = gn_star_[b];
+      }
     }
-  }
+  invert_diagonal_blocks(inv_mass, inv_inertia, dt);
+  const double stop = tol * tol * bb;
+  res.iterations = contacts ? contact_gradients(nowned, inv_mass, inv_inertia, dt, stop, maxit, ex)
+                            : conjugate_gradients(nowned, inv_mass, inv_inertia, dt, stop, maxit, ex);
+  res.exhausted = res.iterations >= maxit;
+  if (contacts)
+    // held: pushing at the answer; a contact alone that does not push is not in the system
+    for (std::size_t b = 0; b < nb; ++b) {
+      Bridge &br = bridges_[b];
+      if (!br.contact) continue;
+      br.held = x_[3 * b] > 0.0;
+      if (br.cn == 0.0 && !br.held) {
+        br.active[0] = false;
+        x_[3 * b] = gstar_[3 * b] = 0.0;
+      }
+    }
 
   // u = u* - M^{-1} B^T lambda, on owned particles and (through forward) their ghosts
-  scatter(x_, nall);
+  scatter(x_);
   ex.reverse_add(work_, 6);
   apply_inverse_mass(nowned, inv_mass, inv_inertia);
   ex.forward(work_, 6);
-  for (int p = 0; p < nall; ++p) {
+  for (const int p : rows_) {
     const double *row = &work_[6 * static_cast<std::size_t>(p)];
     for (int k = 0; k < 3; ++k) {
       v[3 * p + k] -= row[k];

@@ -88,8 +88,9 @@ class BridgeExchange {
   virtual void reverse_add(std::vector<double> &data, int width) = 0;
   // copies each owner's row onto its ghosts
   virtual void forward(std::vector<double> &data, int width) = 0;
-  // global sum over all processes (the same value on every process)
+  // global sum and maximum over all processes (the same value on every process)
   virtual double sum(double local) = 0;
+  virtual double max(double local) = 0;
 };
 
 // One process without ghosts: nothing to communicate. Only for nall == nowned (a ghost row
@@ -99,6 +100,7 @@ class SerialExchange : public BridgeExchange {
   void reverse_add(std::vector<double> &, int) override {}
   void forward(std::vector<double> &, int) override {}
   double sum(double local) override { return local; }
+  double max(double local) override { return local; }
 };
 
 struct Bridge {
@@ -141,10 +143,8 @@ class BridgeNetwork {
     int iterations = 0;     // CG iterations (one operator application each)
     double residual = 0.0;  // final ||B u - C^{-1} lambda/dt|| / ||B u*|| (true, not recursive)
     bool converged = true;  // residual <= tol
-    bool exhausted = false; // a solve used up its maxit iterations
-    int passes = 0;         // CG solves of the contacts' active set (1 without contacts)
-    int held = 0;           // contact bridges held at g_n = 0 at the end (all processes)
-    bool settled = true;    // the active set stopped changing within maxpass solves
+    bool exhausted = false; // the solve used up its maxit iterations
+    int held = 0;           // contacts held at g_n = 0 at the end (all processes)
   };
 
   // One backward-Euler step of all bridges. inv_mass, inv_inertia (scalar moment): nall
@@ -155,8 +155,7 @@ class BridgeNetwork {
   // once with lambda = 0. Contact bridges: up to maxpass solves of their active set, each
   // of up to maxit iterations. Collective: every process calls it, with its own bridges.
   Result solve(int nowned, int nall, const double *inv_mass, const double *inv_inertia, double *v,
-               double *w, double dt, double tol, int maxit, BridgeExchange &exchange,
-               int maxpass = 20);
+               double *w, double dt, double tol, int maxit, BridgeExchange &exchange);
 
   const std::vector<Bridge> &bridges() const { return bridges_; }
 
@@ -170,17 +169,20 @@ class BridgeNetwork {
   double dissipation() const;
 
  private:
-  void scatter(const std::vector<double> &lam, int nall);
+  void scatter(const std::vector<double> &lam);
+  void find_rows(int nall, BridgeExchange &ex);
   void apply_inverse_mass(int nowned, const double *inv_mass, const double *inv_inertia);
   void gather(const double *dv, int stride, const double *dw, std::vector<double> &g) const;
-  void apply(const std::vector<double> &p, std::vector<double> &q, int nowned, int nall,
+  void apply(const std::vector<double> &p, std::vector<double> &q, int nowned,
              const double *inv_mass, const double *inv_inertia, double dt, BridgeExchange &ex);
   void precondition(const std::vector<double> &r, std::vector<double> &z) const;
   void invert_diagonal_blocks(const double *inv_mass, const double *inv_inertia, double dt);
-  int conjugate_gradients(int nowned, int nall, const double *inv_mass, const double *inv_inertia,
+  int conjugate_gradients(int nowned, const double *inv_mass, const double *inv_inertia,
                           double dt, double stop, int maxit, BridgeExchange &ex);
-  int update_held_contacts(int nowned, int nall, const double *inv_mass, const double *inv_inertia,
-                           double threshold, BridgeExchange &ex);
+  int contact_gradients(int nowned, const double *inv_mass, const double *inv_inertia,
+                        double dt, double stop, int maxit, BridgeExchange &ex);
+  void apply_network(const std::vector<double> &p, std::vector<double> &q, int nowned,
+                     const double *inv_mass, const double *inv_inertia, BridgeExchange &ex);
   // component k of the bridge has its own resistance term C^{-1}/dt = 1/(c dt) (not a held
   // contact's normal), with coefficient c
   static bool resists(const Bridge &br, int k) { return br.active[k] && !(k == 0 && br.held); }
@@ -191,9 +193,12 @@ class BridgeNetwork {
   bool solved_ = false;  // dissipation() refers to the current bridges
   std::vector<Bridge> bridges_;
   std::vector<double> work_;               // 6 per particle: impulses, then velocity changes
+  std::vector<int> rows_;                  // the particles whose rows of work_ the solve uses (ascending)
   std::vector<double> block_;              // 9 per bridge: inverse of the diagonal block
   std::vector<double> gstar_, gend_;       // 3 per bridge: g before and after the solve
   std::vector<double> gn_star_;            // 1 per bridge: g_n before the solve (contacts)
+  std::vector<double> soft_, soft_normal_; // contact solve: resistances 1/(c dt) (below)
+  std::vector<std::size_t> kinked_;        // contact solve: the contact normals' indices
   std::vector<double> x_, r_, z_, p_, q_;  // CG vectors, 3 per bridge
 };
 

@@ -596,6 +596,7 @@ class GhostCopyExchange : public BridgeExchange {
       for (int c = 0; c < width; ++c) data[(nowned_ + g) * width + c] = data[owner_[g] * width + c];
   }
   double sum(double local) override { return local; }
+  double max(double local) override { return local; }
 
  private:
   int nowned_;
@@ -785,6 +786,14 @@ class ThreadExchange : public BridgeExchange {
     const double s = ls_.value[0] + ls_.value[1];  // the same order on both ranks
     ls_.barrier();
     return s;
+  }
+  double max(double local) override
+  {
+    ls_.value[me_] = local;
+    ls_.barrier();
+    const double m = std::max(ls_.value[0], ls_.value[1]);
+    ls_.barrier();
+    return m;
   }
 
  private:
@@ -993,7 +1002,6 @@ TEST(BridgeNetwork, ContactPairStopsLikeAnInelasticCollision)
     const double mred = 2.0 / 3.0;
     if (g0 > 0.0) {
       EXPECT_EQ(res.held, 1);
-      EXPECT_EQ(res.passes, 2);
       EXPECT_NEAR(relative_velocity(P, l)[0], 0.0, 1e-14);
       EXPECT_NEAR(net.bridges()[0].local[0], mred * g0, 1e-14);
       EXPECT_NEAR(relative_velocity(Q, l)[0], g0 / (1.0 + 40.0 / mred), 1e-14);
@@ -1001,14 +1009,13 @@ TEST(BridgeNetwork, ContactPairStopsLikeAnInelasticCollision)
       EXPECT_NEAR(net.bridges()[0].local[1], plain.bridges()[0].local[1], 1e-14);
     } else {
       EXPECT_EQ(res.held, 0);
-      EXPECT_EQ(res.passes, 1);
       EXPECT_EQ(P.v, Q.v);
       EXPECT_EQ(P.w, Q.w);
     }
     EXPECT_NEAR(P.momentum()[0], g0, 1e-15);
-    std::printf("[contact pair] g0 %+g: end g_n %.2e (plain bridge %.4f), lambda_n %.6f, %d passes\n", g0,
+    std::printf("[contact pair] g0 %+g: end g_n %.2e (plain bridge %.4f), lambda_n %.6f, %d iterations\n", g0,
                 relative_velocity(P, l)[0], relative_velocity(Q, l)[0], net.bridges()[0].local[0],
-                res.passes);
+                res.iterations);
   }
 }
 
@@ -1046,8 +1053,8 @@ TEST(BridgeNetwork, ContactWithoutBridgeActsOnlyWhenPushed)
       EXPECT_EQ(net.bridges()[0].local[0], 0.0);
       for (int k = 0; k < 3; ++k) EXPECT_EQ(P.v[k], before.v[k]);
     }
-    std::printf("[contact alone] W2 at %+g: v_D %.6f, v_W1 %.6f, v_W2 %.6f, contact impulse %.6f, %d passes\n", u,
-                P.v[0], P.v[3], P.v[6], net.bridges()[0].local[0], res.passes);
+    std::printf("[contact alone] W2 at %+g: v_D %.6f, v_W1 %.6f, v_W2 %.6f, contact impulse %.6f, %d iterations\n", u,
+                P.v[0], P.v[3], P.v[6], net.bridges()[0].local[0], res.iterations);
   }
 }
 
@@ -1136,7 +1143,6 @@ void contact_cluster_checks(int dim)
   const BridgeNetwork::Result res =
       net.solve(N, N, P.im.data(), P.iI.data(), P.v.data(), P.w.data(), dt, tol, 1000, ex);
   EXPECT_TRUE(res.converged);
-  EXPECT_TRUE(res.settled);
   EXPECT_GE(res.held, approaching / 2);
 
   const Vec3 p = P.momentum(), L = P.angular_momentum();
@@ -1156,13 +1162,19 @@ void contact_cluster_checks(int dim)
     const double viscous = dt * l.cn * gn;
     if (contact[b]) {
       held += br.held;
-      if (l.cn == 0.0 && !br.held) EXPECT_EQ(br.local[0], 0.0);    // a free contact alone: nothing
-      if (l.cn == 0.0) EXPECT_EQ(br.local[1], 0.0);
+      if (l.cn == 0.0 && !br.held) {
+        EXPECT_EQ(br.local[0], 0.0);    // a free contact alone: nothing
+      }
+      if (l.cn == 0.0) {
+        EXPECT_EQ(br.local[1], 0.0);
+      }
       const double mu = br.local[0] - (br.held ? 0.0 : viscous);
       worst_gn = std::max(worst_gn, gn);
       if (br.held) worst_mu = std::min(worst_mu, mu);
       worst_product = std::max(worst_product, std::fabs(mu * gn));
-      if (br.held) EXPECT_NEAR(gn, 0.0, 1e-8 * gscale);
+      if (br.held) {
+        EXPECT_NEAR(gn, 0.0, 1e-8 * gscale);
+      }
     } else {
       worst_res = std::max(worst_res, std::fabs(br.local[0] - viscous));
     }
@@ -1173,8 +1185,8 @@ void contact_cluster_checks(int dim)
   EXPECT_LE(worst_product, 1e-8 * gscale * gscale * 40.0);
   EXPECT_LE(worst_res, 1e-7 * gscale * 80.0);  // lambda_n = dt c_n g_n elsewhere
   std::printf("[contact cluster %dD] %d contacts (%d without bridge), %d approaching without them, %d "
-              "held; %d passes, %d iterations; worst g_n %.2e, least mu %.3e, |mu g_n| %.2e\n",
-              dim, ncontact, alone, approaching, res.held, res.passes, res.iterations, worst_gn, worst_mu,
+              "held; %d iterations; worst g_n %.2e, least mu %.3e, |mu g_n| %.2e\n",
+              dim, ncontact, alone, approaching, res.held, res.iterations, worst_gn, worst_mu,
               worst_product);
 }
 
