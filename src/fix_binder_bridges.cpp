@@ -88,7 +88,7 @@ FixBinderBridges::FixBinderBridges(LAMMPS *lmp, int narg, char **arg) :
     partner(nullptr), impulse(nullptr), list(nullptr), exchange(this), comm_data(nullptr), comm_width(0),
     nbridges(0.0), ruptures(0.0), formations(0.0), dissipated(0.0), rotations(0.0), omega_z(0.0),
     last_iterations(0),
-    last_residual(0.0), last_held(0), last_solve_step(-1), initialised(0), warned(false), rmax(0.0),
+    last_residual(0.0), last_held(0), warned_contacts(false), last_solve_step(-1), initialised(0), warned(false), rmax(0.0),
     release_bits(0), captured(0.0)
 {
   vector_flag = 1;
@@ -348,7 +348,7 @@ void FixBinderBridges::setup_pre_force(int vflag)
 void FixBinderBridges::setup(int vflag)
 {
   v_init(vflag);
-  warned = false;
+  warned = warned_contacts = false;
   double local = 0.0;
   for (int i = 0; i < atom->nlocal; ++i)
     if (atom->mask[i] & groupbit) local = std::max(local, atom->radius[i]);
@@ -651,6 +651,13 @@ void FixBinderBridges::bridge_step(bool at_setup)
     last_iterations = res.iterations;
     last_residual = res.residual;
     last_held = res.held;
+    if (!res.settled && !warned_contacts) {
+      warned_contacts = true;
+      if (comm->me == 0)
+        error->warning(FLERR, "Fix {}: the contacts held at zero approach still changed after 20 "
+                       "active-set passes on step {} ({} held); warned once per run", style,
+                       update->ntimestep, res.held);
+    }
     last_solve_step = update->ntimestep;
     // CG stopped on its own criterion unless it used up its iterations; the true residual
     // it reports can then still exceed the tolerance by the round-off of the velocity

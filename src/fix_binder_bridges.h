@@ -142,6 +142,7 @@ class FixBinderBridges : public Fix {
   int last_iterations;     // CG iterations of the last solve
   double last_residual;    // its relative residual
   int last_held;           // contact bridges held at zero approach in the last solve
+  bool warned_contacts;    // an unsettled contact set reported in this run
   bigint last_solve_step;  // step of the last solve (-1: none yet)
   int initialised;         // the initial bridges were made
   bool warned;             // non-convergence reported in this run

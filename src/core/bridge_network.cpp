@@ -11,6 +11,8 @@ namespace wetagg {
 
 namespace {
 
+constexpr int MAX_PASSES = 20;    // active-set passes after the contact solve
+
 double dot3(const double *a, const double *b)
 {
   return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
@@ -454,6 +456,47 @@ int BridgeNetwork::contact_gradients(int nowned, const double *inv_mass,
   return iterations;
 }
 
+// One active-set update of the contact bridges from the impulses x_ (a refinement after
+// contact_gradients, which leaves it nothing to change when it converged): the end-of-step
+// normal velocity g_n = g_n* - (B M^{-1} B^T x)_n; a free contact approaching faster than
+// 'threshold' is held, a held one pulling (lambda_n < 0) is let go. Returns the number of
+// changes on all processes.
+int BridgeNetwork::update_held_contacts(int nowned, const double *inv_mass,
+                                        const double *inv_inertia, double threshold, BridgeExchange &ex)
+{
+  scatter(x_);
+  ex.reverse_add(work_, 6);
+  apply_inverse_mass(nowned, inv_mass, inv_inertia);
+  ex.forward(work_, 6);
+  int changed = 0;
+  for (std::size_t b = 0; b < bridges_.size(); ++b) {
+    Bridge &br = bridges_[b];
+    if (!br.contact) continue;
+    // the velocity change's normal component in full (gather() drops a free contact alone's)
+    const std::size_t i = 6 * static_cast<std::size_t>(br.i), j = 6 * static_cast<std::size_t>(br.j);
+    double dg[3];
+    relative_velocity(br, &work_[i], &work_[i + 3], &work_[j], &work_[j + 3], dg);
+    const double gn = gn_star_[b] - dg[0];
+    const bool alone = br.cn == 0.0;
+    if (!br.held && gn > threshold) {
+      br.held = true;
+      if (alone) {
+        br.active[0] = true;    // a contact alone enters the system with its g_n*
+        gstar_[3 * b] = gn_star_[b];
+      }
+      ++changed;
+    } else if (br.held && x_[3 * b] < 0.0) {
+      br.held = false;
+      if (alone) {
+        br.active[0] = false;
+        gstar_[3 * b] = x_[3 * b] = 0.0;
+      }
+      ++changed;
+    }
+  }
+  return static_cast<int>(ex.sum(static_cast<double>(changed)));
+}
+
 BridgeNetwork::Result BridgeNetwork::solve(int nowned, int nall, const double *inv_mass,
                                            const double *inv_inertia, double *v, double *w, double dt,
                                            double tol, int maxit, BridgeExchange &ex)
@@ -521,7 +564,7 @@ BridgeNetwork::Result BridgeNetwork::solve(int nowned, int nall, const double *i
   res.iterations = contacts ? contact_gradients(nowned, inv_mass, inv_inertia, dt, stop, maxit, ex)
                             : conjugate_gradients(nowned, inv_mass, inv_inertia, dt, stop, maxit, ex);
   res.exhausted = res.iterations >= maxit;
-  if (contacts)
+  if (contacts) {
     // held: pushing at the answer; a contact alone that does not push is not in the system
     for (std::size_t b = 0; b < nb; ++b) {
       Bridge &br = bridges_[b];
@@ -532,6 +575,21 @@ BridgeNetwork::Result BridgeNetwork::solve(int nowned, int nall, const double *i
         x_[3 * b] = gstar_[3 * b] = 0.0;
       }
     }
+    // Where the nonlinear CG did not converge (soft bridges, St_def ~ 1, where the held set
+    // changes the curvature most), an active set finishes from its answer: linear CG on
+    // the held system, then hold the contacts left approaching and let go of those that
+    // pull, until nothing changes. After a converged solve it checks and changes nothing.
+    for (int pass = 0; pass < MAX_PASSES; ++pass) {
+      if (pass > 0 || res.exhausted) {
+        invert_diagonal_blocks(inv_mass, inv_inertia, dt);
+        const int its = conjugate_gradients(nowned, inv_mass, inv_inertia, dt, stop, maxit, ex);
+        res.iterations += its;
+        res.exhausted = its >= maxit;
+      }
+      if (!update_held_contacts(nowned, inv_mass, inv_inertia, tol * bnorm, ex)) break;
+      res.settled = pass + 1 < MAX_PASSES;
+    }
+  }
 
   // u = u* - M^{-1} B^T lambda, on owned particles and (through forward) their ghosts
   scatter(x_);

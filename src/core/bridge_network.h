@@ -61,12 +61,15 @@
        lambda_n = dt c_n g_n + mu,   mu >= 0,   g_n <= 0,   mu g_n = 0,
 
    the optimality conditions of the same quadratic with the constraints g_n <= 0 (convex,
-   so one answer). It is found by an active set over the contact bridges: a solve; then a
-   contact left approaching faster than tol ||B u*|| is held (its row becomes g_n = 0,
-   i.e. the C^{-1}/dt term drops: lambda_n is then all contact impulse), a held contact
-   whose lambda_n pulls (< 0) is let go; repeat, warm-started, until no contact changes
-   (or maxpass solves). Every pass exchanges impulses along bridges only, so momentum is
-   conserved as before.
+   so the velocities are unique). In impulse space: minimise the dual
+       f(x) = 1/2 x^T B M^{-1} B^T x - x^T B u* + sum_k h_k(x_k),
+   h_k = x^2/(2 c dt) for a bridge component, for a contact's normal only where x < 0 (a
+   pushing contact impulse costs nothing), for a contact alone 0 with x >= 0. f is
+   piecewise quadratic and C^1: preconditioned nonlinear CG with an exact line search
+   (contact_gradients). A contact is held where its normal impulse pushes. If that does
+   not converge within maxit, an active set of linear CG solves finishes from its answer
+   (hold contacts left approaching, let go of those that pull; at most 20 passes). Every impulse
+   acts along bridges only, so momentum is conserved as before.
 
    A contact without a bridge (cn = ct = 0, e.g. a wet particle overlapping a dry one) has
    no viscous part: its normal component exists only while it is held (lambda_n = mu), so
@@ -112,7 +115,7 @@ struct Bridge {
   double r;                   // centre distance
   bool active[3];             // components of the impulse that are solved for
   bool contact;               // the particles overlap: the end may not approach (g_n <= 0)
-  bool held;                  // contact held at g_n = 0 in the current pass
+  bool held;                  // contact held at g_n = 0 (its normal impulse pushes)
   double local[3];            // impulse on j in the frame (n, t1, t2); exactly 0 if inactive
   double lambda[3];           // the same in xyz: pass it back to add() as the next warm start
 };
@@ -143,8 +146,9 @@ class BridgeNetwork {
     int iterations = 0;     // CG iterations (one operator application each)
     double residual = 0.0;  // final ||B u - C^{-1} lambda/dt|| / ||B u*|| (true, not recursive)
     bool converged = true;  // residual <= tol
-    bool exhausted = false; // the solve used up its maxit iterations
+    bool exhausted = false; // the last CG of the solve used up its maxit iterations
     int held = 0;           // contacts held at g_n = 0 at the end (all processes)
+    bool settled = true;    // with contacts: the held set stopped changing (20 passes at most)
   };
 
   // One backward-Euler step of all bridges. inv_mass, inv_inertia (scalar moment): nall
@@ -152,8 +156,8 @@ class BridgeNetwork {
   // particle for all nall particles, ghosts current on entry; on return updated for owned
   // particles and ghosts alike. CG stops when ||residual|| <= tol ||B u*|| (2-norm over
   // all bridges of all processes) or after maxit iterations; if B u* = 0 it returns at
-  // once with lambda = 0. Contact bridges: up to maxpass solves of their active set, each
-  // of up to maxit iterations. Collective: every process calls it, with its own bridges.
+  // once with lambda = 0. With contacts the nonlinear CG of the header, to the same
+  // tolerance and iteration budget. Collective: every process calls it, with its own bridges.
   Result solve(int nowned, int nall, const double *inv_mass, const double *inv_inertia, double *v,
                double *w, double dt, double tol, int maxit, BridgeExchange &exchange);
 
@@ -179,6 +183,8 @@ class BridgeNetwork {
   void invert_diagonal_blocks(const double *inv_mass, const double *inv_inertia, double dt);
   int conjugate_gradients(int nowned, const double *inv_mass, const double *inv_inertia,
                           double dt, double stop, int maxit, BridgeExchange &ex);
+  int update_held_contacts(int nowned, const double *inv_mass, const double *inv_inertia,
+                           double threshold, BridgeExchange &ex);
   int contact_gradients(int nowned, const double *inv_mass, const double *inv_inertia,
                         double dt, double stop, int maxit, BridgeExchange &ex);
   void apply_network(const std::vector<double> &p, std::vector<double> &q, int nowned,
