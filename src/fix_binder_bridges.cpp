@@ -84,7 +84,7 @@ void each_pair_once(const Atom *atom, const NeighList *list, double extra, bool 
 
 FixBinderBridges::FixBinderBridges(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), law(LAW_CONSTANT), tau(0.0), viscosity(0.0), hmin(0.0), tangential(true),
-    contacts(true), rupture(-1.0), form(0.0), tolerance(1e-8), max_iterations(1000), nbridge(nullptr),
+    contacts(false), rupture(-1.0), form(0.0), tolerance(1e-8), max_iterations(1000), nbridge(nullptr),
     partner(nullptr), impulse(nullptr), list(nullptr), exchange(this), comm_data(nullptr), comm_width(0),
     nbridges(0.0), ruptures(0.0), formations(0.0), dissipated(0.0), rotations(0.0), omega_z(0.0),
     last_iterations(0),

@@ -378,6 +378,7 @@ int BridgeNetwork::contact_gradients(int nowned, const double *inv_mass,
   p_ = z_;
   double rz = dot(r, z_, ex);
   int iterations = 0;
+  bool steepest = true;    // p is the preconditioned gradient (no conjugate part)
   while (iterations < maxit) {
     apply_network(p_, q_, nowned, inv_mass, inv_inertia, ex);
     // the largest step before a contact alone reaches its bound (as -max of -step)
@@ -414,7 +415,17 @@ int BridgeNetwork::contact_gradients(int nowned, const double *inv_mass,
     };
     double slope = 0.0;
     double d = derivative(0.0, slope);
-    if (!(d < 0.0) || !(slope > 0.0)) break;    // no descent left (p = 0 to round-off)
+    if (!(d < 0.0) || !(slope > 0.0)) {
+      // not a descent direction (the line searches are exact only to round-off, and a
+      // contact alone pinned at its bound bends the search): restart from the
+      // preconditioned gradient; if that is no descent either, nothing is left to gain
+      if (steepest) break;
+      p_ = z_;
+      for (std::size_t b = 0; b < nb; ++b)
+        if (bounded(b) && x_[3 * b] <= 0.0 && p_[3 * b] < 0.0) p_[3 * b] = 0.0;
+      steepest = true;
+      continue;
+    }
     const double scale = std::fabs(d);
     double lo = 0.0, hi = amax, a = 0.0;
     for (int newton = 0; newton < 50; ++newton) {
@@ -452,6 +463,7 @@ int BridgeNetwork::contact_gradients(int nowned, const double *inv_mass,
     for (std::size_t k = 0; k < n; ++k) p_[k] = z_[k] + beta * p_[k];
     for (std::size_t b = 0; b < nb; ++b)
       if (bounded(b) && x_[3 * b] <= 0.0 && p_[3 * b] < 0.0) p_[3 * b] = 0.0;
+    steepest = beta == 0.0;
   }
   return iterations;
 }

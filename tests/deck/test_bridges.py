@@ -667,10 +667,10 @@ run 1
                 f"bridges {r['f_br[1]']:.0f}")
 
 
-# 9. Contacts. Three bridged disks in a row (d = m = 1, tau = 0.05, dt = 0.01, form 0.06):
+# 9. Contacts (off by default). Three bridged disks in a row (d = m = 1, tau = 0.05, dt = 0.01, form 0.06):
 # A (x = -0.5) and B (0.45) overlap by 0.05, B and C (1.5) are 0.05 apart; C moves towards
 # B at 1. No pair approaches while overlapping, so the collisions do nothing; the bridge
-# solve pushes B through the B-C bridge towards A. With 'contacts yes' (the default) the
+# solve pushes B through the B-C bridge towards A. With 'contacts yes' the
 # A-B pair, as a contact, is not left approaching: it ends with v_A = v_B (held, output
 # 10 = 1) and the three disks move as an e = 0 collision plus the B-C bridge would have
 # them: the A-B impulse does no viscous work. With 'contacts no' A-B is left approaching
@@ -702,13 +702,13 @@ thermo 1
 run 2
 """
 
-for flag, nprocs in ((None, 1), ("yes", 2), ("no", 1)):
+for flag, nprocs in (("yes", 1), ("yes", 2), (None, 1), ("no", 1)):
     rows = thermo(run_ok(contacts_deck(flag, nprocs), workdir=workdir(), nprocs=nprocs)[0])
     approach = max(r["v_u1"] - r["v_u2"] for r in rows)
     drift = max(abs(r["c_p[1]"] + 1.0) for r in rows)
     held = [r["f_br[10]"] for r in rows]
-    label = f"contacts {flag or 'default (yes)'} on {nprocs} rank(s)"
-    if flag == "no":
+    label = f"contacts {flag or 'default (no)'} on {nprocs} rank(s)"
+    if flag != "yes":
         c.check(approach > 0.05 and all(h == 0 for h in held) and drift < 1e-14,
                 f"{label}: A-B left approaching at {approach:.4f}, none held; momentum drift {drift:.1e}")
     else:

@@ -1091,7 +1091,7 @@ TEST(BridgeNetwork, ContactAloneStopsAPairWithoutBridges)
 // contact impulse pulls, the two are complementary, the other bridges keep lambda = dt C g),
 // conserves momentum and angular momentum to round-off and does not create energy; 1 and
 // 2 "ranks" agree.
-void contact_cluster_checks(int dim)
+void contact_cluster_checks(int dim, int maxit = 1000)
 {
   Cluster c = make_cluster(dim, 4321u + dim);
   const int N = c.P.n();
@@ -1141,8 +1141,9 @@ void contact_cluster_checks(int dim)
   BridgeNetwork net(dim);
   build(net, P, c.links, nullptr, &contact);
   const BridgeNetwork::Result res =
-      net.solve(N, N, P.im.data(), P.iI.data(), P.v.data(), P.w.data(), dt, tol, 1000, ex);
-  EXPECT_TRUE(res.converged);
+      net.solve(N, N, P.im.data(), P.iI.data(), P.v.data(), P.w.data(), dt, tol, maxit, ex);
+  EXPECT_TRUE(res.converged) << "residual " << res.residual << " exhausted " << res.exhausted;
+  EXPECT_TRUE(res.settled);
   EXPECT_GE(res.held, approaching / 2);
 
   const Vec3 p = P.momentum(), L = P.angular_momentum();
@@ -1184,9 +1185,9 @@ void contact_cluster_checks(int dim)
   EXPECT_GE(worst_mu, 0.0);                    // no held contact pulls
   EXPECT_LE(worst_product, 1e-8 * gscale * gscale * 40.0);
   EXPECT_LE(worst_res, 1e-7 * gscale * 80.0);  // lambda_n = dt c_n g_n elsewhere
-  std::printf("[contact cluster %dD] %d contacts (%d without bridge), %d approaching without them, %d "
-              "held; %d iterations; worst g_n %.2e, least mu %.3e, |mu g_n| %.2e\n",
-              dim, ncontact, alone, approaching, res.held, res.iterations, worst_gn, worst_mu,
+  std::printf("[contact cluster %dD, maxit %d] %d contacts (%d without bridge), %d approaching without "
+              "them, %d held; %d iterations; worst g_n %.2e, least mu %.3e, |mu g_n| %.2e\n",
+              dim, maxit, ncontact, alone, approaching, res.held, res.iterations, worst_gn, worst_mu,
               worst_product);
 }
 
@@ -1198,6 +1199,15 @@ TEST(BridgeNetwork, ContactCluster2D)
 TEST(BridgeNetwork, ContactCluster3D)
 {
   contact_cluster_checks(3);
+}
+
+// The same with an iteration budget below what the nonlinear CG needs (76 and 115 above)
+// but enough for one linear CG pass: the active-set passes that follow from its answer
+// must reach the same conditions.
+TEST(BridgeNetwork, ContactClusterFinishedByActiveSet)
+{
+  contact_cluster_checks(2, 40);
+  contact_cluster_checks(3, 100);
 }
 
 // ---------------------------------------------------------------------------------------
