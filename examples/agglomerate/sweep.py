@@ -28,7 +28,9 @@ and time left (estimated from the finished cases' wall times, the running cases'
 a cost model by agglomerate size).
 
 --model NAME passes -var binder NAME to the deck (not passed by default, so the paper's
-Stokes-drag model runs) and names the case directories and outputs after it.
+Stokes-drag model runs) and names the case directories and outputs after it; --var NAME
+VALUE (repeatable) passes any other deck variable to every case, likewise in the names
+(e.g. --model bridges --var contacts yes).
 
 Once every case of the grid is finished it writes DIR/fig8.png (E against St_def at each
 strain for d_a = 0.20), DIR/fig8_sizes.png (the same for every size), DIR/fig9.png (E at the
@@ -139,7 +141,8 @@ def safe(text):
 
 def grid(args):
     """All cases of the requested grid."""
-    return [Case(st, da, seed, args.model) for da in args.da for st in args.St for seed in args.seeds]
+    extra = [tuple(pair) for pair in args.var or []]
+    return [Case(st, da, seed, args.model, extra) for da in args.da for st in args.St for seed in args.seeds]
 
 
 def prior_cost(case, strain):
@@ -614,6 +617,7 @@ def fit_knee(points, floor, nboot=300, rng=None):
 def analyse(cases, args):
     """Figures 8 and 9 and the tables from the finished cases of the grid."""
     suffix = f"_{safe(args.model)}" if args.model else ""
+    suffix += "".join(f"_{safe(k)}{safe(v)}" for k, v in args.var or [])
     times = [t for t in TIMES if t <= args.strain] or [args.strain]
     last = times[-1]
     E, aspect = {}, {}    # (da, st, t) -> [value per seed]
@@ -803,6 +807,9 @@ def parse_args(argv=None):
                     help="LAMMPS processes at once, one rank each (default: the number of cores)")
     ap.add_argument("--model", help="binder model, passed as -var binder MODEL (see the deck's 'binder' "
                     "variable; default: not passed, the deck's default, the paper's model)")
+    ap.add_argument("--var", nargs=2, action="append", metavar=("NAME", "VALUE"),
+                    help="another deck variable for every case, -var NAME VALUE (repeatable; "
+                    "part of the case directories' names), e.g. --var contacts yes")
     ap.add_argument("--outdir", default=os.path.join(REPO, "run", "sweep"))
     ap.add_argument("--dry-run", action="store_true", help="list the cases and their state, run nothing")
     ap.add_argument("--floor", type=float, default=1e-4, help="floor of E - 1 in the St* fit")

@@ -2,7 +2,7 @@
 units per run): it runs every case and writes the figures, tables and results.csv (which
 compare_models.py reads); run again, it reruns
 nothing; a second sweep on a directory in use is refused; --model reaches the deck as
--var binder; after a SIGINT to the sweep once its first case has finished, it stops its
+-var binder and --var NAME VALUE as -var NAME VALUE; after a SIGINT to the sweep once its first case has finished, it stops its
 LAMMPS child, keeps the finished case, and the next invocation runs only the unfinished
 ones; a Ctrl-C on a terminal (SIGINT to the whole process group, two jobs) leaves no LAMMPS
 process and no case wrongly finished or failed.
@@ -142,14 +142,16 @@ cmd = json.load(open(os.path.join(out1, CASES[0], "sweep.json")))["command"]
 c.check("binder" not in cmd and cmd[cmd.index("seed") + 1] == "20011", "no -var binder without --model; seed passed")
 
 # --model: passed as -var binder, and part of the directory and output names ("rigid" is
-# the deck's name for the paper's model, so the run is valid with or without the variable)
+# the deck's name for the paper's model, so the run is valid with or without the variable);
+# --var: any other deck variable, likewise (eg 0.5 is the deck's default)
 out3 = os.path.join(work, "model")
-rc, out, err = sweep(out3, "--model", "rigid", grid=["--St", "0.2", "--da", "0.10", "--seeds", "777",
-                                                      "--strain", "1", "--jobs", "1"])
-wd = os.path.join(out3, "St0.2_da0.1_seed777_rigid")
+rc, out, err = sweep(out3, "--model", "rigid", "--var", "eg", "0.5",
+                     grid=["--St", "0.2", "--da", "0.10", "--seeds", "777", "--strain", "1", "--jobs", "1"])
+wd = os.path.join(out3, "St0.2_da0.1_seed777_rigid_eg0.5")
 cmd = json.load(open(os.path.join(wd, "sweep.json")))["command"] if os.path.exists(wd) else []
-c.check(rc == 0 and cmd[-3:] == ["-var", "binder", "rigid"], f"--model rigid: -var binder rigid passed ({rc})")
-c.check(os.path.exists(os.path.join(out3, "fig9_rigid.png")), "--model rigid: outputs named after the model")
+c.check(rc == 0 and cmd[-6:] == ["-var", "binder", "rigid", "-var", "eg", "0.5"],
+        f"--model rigid --var eg 0.5: both passed, in the directory's name ({rc})")
+c.check(os.path.exists(os.path.join(out3, "fig9_rigid_eg0.5.png")), "--model, --var: outputs named after them")
 
 # 2. interrupted after the first finished case, then resumed
 out2 = os.path.join(work, "interrupted")
