@@ -74,6 +74,7 @@ wetagg_python_test(tools_bootstrap_fallback tools/test_bootstrap_fallback.py too
 wetagg_python_test(tools_sweep tools/test_sweep.py tools 600)
 wetagg_python_test(tools_breakage tools/test_breakage.py tools 600)
 wetagg_python_test(tools_transition tools/test_transition.py tools 60)
+wetagg_python_test(tools_overlap_depth tools/test_overlap_depth.py tools 60)
 wetagg_python_test(regression_table1 regression/table1.py regression 2400)
 wetagg_python_test(regression_agglomerate regression/agglomerate.py regression 2400)
 wetagg_python_test(regression_bridges_f regression/bridges_f.py regression 2400)

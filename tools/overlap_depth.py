@@ -10,13 +10,24 @@ For each frame (every N-th) it prints the step, the deepest overlap
 (a_i + a_j - r)/(a_i + a_j) between two atoms of the agglomerate's types (--agg-type,
 default 2), the deepest between an agglomerate atom and another, and the number of
 agglomerate pairs overlapping by more than half. It reads the whole file frame by frame;
-nothing is kept between frames. Needs numpy and scipy (Debian: python3-numpy, python3-scipy).
+nothing is kept between frames. Needs numpy and scipy (Debian: python3-numpy,
+python3-scipy; when the python3 first on PATH lacks them it restarts under /usr/bin/python3).
 """
 import argparse
+import os
 import sys
 
-import numpy as np
-from scipy.spatial import cKDTree
+try:
+    import numpy as np
+    from scipy.spatial import cKDTree
+except ImportError:
+    # a python3 first on PATH (pyenv, a virtualenv) often lacks Debian's packages: use the
+    # system interpreter, once (the variable stops a loop if that one lacks them too)
+    if os.path.exists("/usr/bin/python3") and not os.environ.get("WETAGG_OVERLAP_REEXEC"):
+        os.environ["WETAGG_OVERLAP_REEXEC"] = "1"
+        os.execv("/usr/bin/python3", ["/usr/bin/python3", os.path.abspath(sys.argv[0])] + sys.argv[1:])
+    raise SystemExit("ERROR: overlap_depth.py needs numpy and scipy "
+                     "(apt-get install python3-numpy python3-scipy)")
 
 
 def frames(path):
