@@ -1,9 +1,10 @@
 #!/usr/bin/env python3
 """Benchmark (a report, not a test): the cost of the bridge model. The Table 2 agglomerate
-(examples/agglomerate) with the paper's drag (-var binder rigid) and with viscous bridges
-(-var binder bridges), at St_def 0.018 and 0.18, 10 strain units each, one core,
-interleaved in one invocation; medians of the repeats' wall times (start-up included),
-time per strain unit, and the ratio bridges / rigid at each St_def.
+(examples/agglomerate) with the paper's drag (-var binder rigid), with viscous bridges
+(-var binder bridges, the default contacts no) and with bridges and contacts (-var contacts
+yes), at St_def 0.018 and 0.18, 10 strain units each, one core, interleaved in one
+invocation; medians of the repeats' wall times (start-up included), time per strain unit,
+and the ratio to the paper's drag at each St_def.
 
   python3 examples/bench/bench_bridges.py [--repeats 3] [--strain 10] [--write-doc doc/performance.md]
 """
@@ -20,9 +21,11 @@ from bench import LMP, PLUGIN, SOURCE, median_and_all, report_table, run  # noqa
 
 
 def deck(st, binder, strain):
+    """binder: rigid, bridges or bridges+contacts"""
+    model, _, contacts = binder.partition("+")
     return [os.path.join(SOURCE, "examples", "agglomerate", "in.agglomerate"), "-var", "St", str(st),
             "-var", "strain", str(strain), "-var", "snaps", "1000000", "-var", "out", "bench",
-            "-var", "binder", binder]
+            "-var", "binder", model] + (["-var", "contacts", "yes"] if contacts else [])
 
 
 def simulated_strain(out):
@@ -36,7 +39,7 @@ def main():
     ap.add_argument("--write-doc", default="")
     a = ap.parse_args()
     wd = tempfile.mkdtemp(prefix="wetagg-bench-bridges-")
-    cases = [(st, binder) for st in (0.018, 0.18) for binder in ("rigid", "bridges")]
+    cases = [(st, binder) for st in (0.018, 0.18) for binder in ("rigid", "bridges", "bridges+contacts")]
     walls, strains = {}, {}
     for _ in range(a.repeats):
         for st, binder in cases:
@@ -44,7 +47,7 @@ def main():
             wall, out = run([LMP, "-in", args[0], "-log", "none", "-var", "plugin", PLUGIN] + args[1:], wd)
             walls.setdefault((st, binder), []).append(wall)
             strains[(st, binder)] = simulated_strain(out)
-    lines = [f"| St_def | binder | wall time, median of {a.repeats} (s) | strain run | s per strain unit | bridges / rigid |",
+    lines = [f"| St_def | binder | wall time, median of {a.repeats} (s) | strain run | s per strain unit | / rigid |",
              "|---|---|---|---|---|---|"]
     for st, binder in cases:
         text, med = median_and_all(walls[(st, binder)])
