@@ -143,20 +143,10 @@ FixBinderBridges::FixBinderBridges(LAMMPS *lmp, int narg, char **arg) :
                  "contacts, rupture, form, capture, tolerance or iterations)", style, key);
     if (iarg + 2 > narg) error->all(FLERR, "Fix {} keyword '{}' needs a value", style, key);
     const char *val = arg[iarg + 1];
-    if (strcmp(key, "tangential") == 0) {
-      if (strcmp(val, "yes") == 0)
-        tangential = true;
-      else if (strcmp(val, "no") == 0)
-        tangential = false;
-      else
-        error->all(FLERR, "Fix {} tangential '{}' is not 'yes' or 'no'", style, val);
-    } else if (strcmp(key, "contacts") == 0) {
-      if (strcmp(val, "yes") == 0)
-        contacts = true;
-      else if (strcmp(val, "no") == 0)
-        contacts = false;
-      else
-        error->all(FLERR, "Fix {} contacts '{}' is not 'yes' or 'no'", style, val);
+    if (strcmp(key, "tangential") == 0 || strcmp(key, "contacts") == 0) {
+      if (strcmp(val, "yes") != 0 && strcmp(val, "no") != 0)
+        error->all(FLERR, "Fix {} {} '{}' is not 'yes' or 'no'", style, key, val);
+      (strcmp(key, "tangential") == 0 ? tangential : contacts) = strcmp(val, "yes") == 0;
     } else if (strcmp(key, "rupture") == 0) {
       if (strcmp(val, "none") == 0) {
         rupture = -1.0;

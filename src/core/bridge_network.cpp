@@ -306,24 +306,23 @@ int BridgeNetwork::conjugate_gradients(int nowned, const double *inv_mass,
 // it (one global sum each, no operator application) find its root; a contact alone that
 // would cross zero stops the step there and the search restarts from the gradient. Once
 // the signs stop changing this is linear CG on the held system. Returns the iterations.
-namespace {
-// h_k''(y): the resistance 1/(c dt) of component k at impulse y, 0 where it has none (a
-// component without a coefficient, a contact's normal while it pushes)
-inline double resistance(const Bridge &br, int k, double y, double dt)
+
+// work_ <- M^{-1} B^T lam, the velocity changes of impulses lam, on owned particles and
+// (through forward) their ghosts
+void BridgeNetwork::velocity_changes(const std::vector<double> &lam, int nowned, const double *inv_mass,
+                                     const double *inv_inertia, BridgeExchange &ex)
 {
-  const double c = k == 0 ? br.cn : br.ct;
-  return c > 0.0 && !(k == 0 && br.contact && y >= 0.0) ? 1.0 / (c * dt) : 0.0;
+  scatter(lam);
+  ex.reverse_add(work_, 6);
+  apply_inverse_mass(nowned, inv_mass, inv_inertia);
+  ex.forward(work_, 6);
 }
-}    // namespace
 
 // q = B M^{-1} B^T p on the active components (apply() without the resistance terms)
 void BridgeNetwork::apply_network(const std::vector<double> &p, std::vector<double> &q, int nowned,
                                   const double *inv_mass, const double *inv_inertia, BridgeExchange &ex)
 {
-  scatter(p);
-  ex.reverse_add(work_, 6);
-  apply_inverse_mass(nowned, inv_mass, inv_inertia);
-  ex.forward(work_, 6);
+  velocity_changes(p, nowned, inv_mass, inv_inertia, ex);
   gather(work_.data(), 6, work_.data() + 3, q);
 }
 
@@ -366,11 +365,18 @@ int BridgeNetwork::contact_gradients(int nowned, const double *inv_mass,
     for (std::size_t b = 0; b < nb; ++b)
       for (int k = 0; k < 3; ++k) {
         const std::size_t m = 3 * b + k;
-        r[m] = bridges_[b].active[k] ? ga[m] - resistance(bridges_[b], k, x_[m], dt) * x_[m] : 0.0;
+        // (a contact's normal resists only while it pulls)
+        const double resist = soft_[m] + (k == 0 && x_[m] < 0.0 ? soft_normal_[b] : 0.0);
+        r[m] = bridges_[b].active[k] ? ga[m] - resist * x_[m] : 0.0;
         if (k == 0 && bounded(b) && x_[m] <= 0.0 && r[m] < 0.0) r[m] = 0.0;
         rr += r[m] * r[m];
       }
     return ex.sum(rr);
+  };
+  // a contact alone at its bound stays out of a direction that would push it below
+  auto unpin = [&]() {
+    for (std::size_t b = 0; b < nb; ++b)
+      if (bounded(b) && x_[3 * b] <= 0.0 && p_[3 * b] < 0.0) p_[3 * b] = 0.0;
   };
   double rr = descent();
   if (!(rr > stop) || maxit <= 0) return 0;
@@ -421,8 +427,7 @@ int BridgeNetwork::contact_gradients(int nowned, const double *inv_mass,
       // preconditioned gradient; if that is no descent either, nothing is left to gain
       if (steepest) break;
       p_ = z_;
-      for (std::size_t b = 0; b < nb; ++b)
-        if (bounded(b) && x_[3 * b] <= 0.0 && p_[3 * b] < 0.0) p_[3 * b] = 0.0;
+      unpin();
       steepest = true;
       continue;
     }
@@ -461,8 +466,7 @@ int BridgeNetwork::contact_gradients(int nowned, const double *inv_mass,
     const double beta = stopped ? 0.0 : std::max(0.0, num / rz);    // Polak-Ribiere+
     rz = dot(r, z_, ex);
     for (std::size_t k = 0; k < n; ++k) p_[k] = z_[k] + beta * p_[k];
-    for (std::size_t b = 0; b < nb; ++b)
-      if (bounded(b) && x_[3 * b] <= 0.0 && p_[3 * b] < 0.0) p_[3 * b] = 0.0;
+    unpin();
     steepest = beta == 0.0;
   }
   return iterations;
@@ -476,10 +480,7 @@ int BridgeNetwork::contact_gradients(int nowned, const double *inv_mass,
 int BridgeNetwork::update_held_contacts(int nowned, const double *inv_mass,
                                         const double *inv_inertia, double threshold, BridgeExchange &ex)
 {
-  scatter(x_);
-  ex.reverse_add(work_, 6);
-  apply_inverse_mass(nowned, inv_mass, inv_inertia);
-  ex.forward(work_, 6);
+  velocity_changes(x_, nowned, inv_mass, inv_inertia, ex);
   int changed = 0;
   for (std::size_t b = 0; b < bridges_.size(); ++b) {
     Bridge &br = bridges_[b];
@@ -603,11 +604,8 @@ BridgeNetwork::Result BridgeNetwork::solve(int nowned, int nall, const double *i
     }
   }
 
-  // u = u* - M^{-1} B^T lambda, on owned particles and (through forward) their ghosts
-  scatter(x_);
-  ex.reverse_add(work_, 6);
-  apply_inverse_mass(nowned, inv_mass, inv_inertia);
-  ex.forward(work_, 6);
+  // u = u* - M^{-1} B^T lambda, on owned particles and their ghosts
+  velocity_changes(x_, nowned, inv_mass, inv_inertia, ex);
   for (const int p : rows_) {
     const double *row = &work_[6 * static_cast<std::size_t>(p)];
     for (int k = 0; k < 3; ++k) {

@@ -187,6 +187,8 @@ class BridgeNetwork {
                            double threshold, BridgeExchange &ex);
   int contact_gradients(int nowned, const double *inv_mass, const double *inv_inertia,
                         double dt, double stop, int maxit, BridgeExchange &ex);
+  void velocity_changes(const std::vector<double> &lam, int nowned, const double *inv_mass,
+                        const double *inv_inertia, BridgeExchange &ex);
   void apply_network(const std::vector<double> &p, std::vector<double> &q, int nowned,
                      const double *inv_mass, const double *inv_inertia, BridgeExchange &ex);
   // component k of the bridge has its own resistance term C^{-1}/dt = 1/(c dt) (not a held
