@@ -84,7 +84,7 @@ void each_pair_once(const Atom *atom, const NeighList *list, double extra, bool 
 
 FixBinderBridges::FixBinderBridges(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), law(LAW_CONSTANT), tau(0.0), viscosity(0.0), hmin(0.0), tangential(true),
-    contacts(false), rupture(-1.0), form(0.0), tolerance(1e-8), max_iterations(1000), nbridge(nullptr),
+    contacts(false), centripetal(false), rupture(-1.0), form(0.0), tolerance(1e-8), max_iterations(1000), nbridge(nullptr),
     partner(nullptr), impulse(nullptr), list(nullptr), exchange(this), comm_data(nullptr), comm_width(0),
     nbridges(0.0), ruptures(0.0), formations(0.0), dissipated(0.0), rotations(0.0), omega_z(0.0),
     last_iterations(0),
@@ -136,17 +136,18 @@ FixBinderBridges::FixBinderBridges(LAMMPS *lmp, int narg, char **arg) :
     }
     const bool known = strcmp(key, "tau") == 0 || strcmp(key, "viscosity") == 0 ||
         strcmp(key, "hmin") == 0 || strcmp(key, "tangential") == 0 || strcmp(key, "contacts") == 0 ||
-        strcmp(key, "rupture") == 0 ||
+        strcmp(key, "centripetal") == 0 || strcmp(key, "rupture") == 0 ||
         strcmp(key, "form") == 0 || strcmp(key, "tolerance") == 0 || strcmp(key, "iterations") == 0;
     if (!known)
       error->all(FLERR, "Unknown fix {} keyword '{}' (expected tau, viscosity, hmin, tangential, "
-                 "contacts, rupture, form, capture, tolerance or iterations)", style, key);
+                 "contacts, centripetal, rupture, form, capture, tolerance or iterations)", style, key);
     if (iarg + 2 > narg) error->all(FLERR, "Fix {} keyword '{}' needs a value", style, key);
     const char *val = arg[iarg + 1];
-    if (strcmp(key, "tangential") == 0 || strcmp(key, "contacts") == 0) {
+    if (strcmp(key, "tangential") == 0 || strcmp(key, "contacts") == 0 || strcmp(key, "centripetal") == 0) {
       if (strcmp(val, "yes") != 0 && strcmp(val, "no") != 0)
         error->all(FLERR, "Fix {} {} '{}' is not 'yes' or 'no'", style, key, val);
-      (strcmp(key, "tangential") == 0 ? tangential : contacts) = strcmp(val, "yes") == 0;
+      bool &flag = strcmp(key, "tangential") == 0 ? tangential : strcmp(key, "contacts") == 0 ? contacts : centripetal;
+      flag = strcmp(val, "yes") == 0;
     } else if (strcmp(key, "rupture") == 0) {
       if (strcmp(val, "none") == 0) {
         rupture = -1.0;
@@ -197,6 +198,7 @@ FixBinderBridges::FixBinderBridges(LAMMPS *lmp, int narg, char **arg) :
                form, rupture);
 
   network = wetagg::BridgeNetwork(domain->dimension);
+  network.set_centripetal(centripetal);
 
   // the bridges' impulses are forces over the step: their virial enters compute pressure
   // and compute stress/atom, as a pair style's does ('fix_modify ID virial no' leaves it out)

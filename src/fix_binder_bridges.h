@@ -79,6 +79,7 @@ class FixBinderBridges : public Fix {
   double hmin;         // lubrication law: smallest gap the law is evaluated at
   bool tangential;     // tangential resistance on
   bool contacts;       // overlapping pairs with a group atom may not be left approaching (off by default)
+  bool centripetal;    // bridges resist the separation change of the straight-line drift (off by default)
   double rupture;      // rupture gap s_c, or < 0: bridges never rupture
   double form;         // a bridge forms at gaps <= form
   double tolerance;    // CG relative residual

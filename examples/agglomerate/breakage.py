@@ -5,14 +5,16 @@ E and m_a/m_a0 against time at St_def = 0.013 (Table 3) and against St_def at a 
 
   python3 breakage.py [--St ST ...] [--table3-St 0.013] [--seeds SEED ...] [--strain 100]
                       [--rupture 0.3] [--da 0.20] [--law constant|lubrication] [--hmin 0.01]
+                      [--var NAME VALUE ...]
                       [--jobs N] [--outdir DIR] [--dry-run]
 
 Each case is the Table 2 deck with `-var binder bridges -var rupture R` (bridges between the
 agglomerate's disks with the constant law, which relaxes a pair with the paper's Stokes
 time, so St_def keeps its meaning; a bridge breaks when its gap exceeds R particle
 diameters and re-forms on contact; doc/fix_binder_bridges.rst); --law lubrication uses the
-squeeze-film law instead, with the viscosity whose Stokes drag gives the same tau. It runs in
-DIR/St<St>_da<da>_seed<seed>_bridges_rupture<R>[_law..._hmin...]/ through sweep.py's machinery: the same
+squeeze-film law instead, with the viscosity whose Stokes drag gives the same tau; --var
+passes any other deck variable (e.g. --var centripetal yes). It runs in
+DIR/St<St>_da<da>_seed<seed>_bridges_rupture<R>[_law..._hmin...][_NAMEVALUE]/ through sweep.py's machinery: the same
 resuming, parallel jobs, progress line and lock. The default St_def are the experiments'
 seven of Table 4 (0.00089 to 0.094) and Table 3's 0.013; the default seeds are ten.
 
@@ -24,7 +26,8 @@ error, or [min, max] with two, or the value with one; a dash when none is left).
 experiments' numbers are printed beside the simulation's; their times (1 to 14 minutes,
 2,042 to 28,588 strain units by the paper's conversion) are far beyond the simulated
 strain, so Table 3 is compared in its trend only: the simulation's rows are every tenth of
---strain. DIR/breakage.md holds the tables (also printed), DIR/breakage.png the figure.
+--strain. DIR/breakage.md holds the tables (also printed), DIR/breakage.png the figure
+(suffixed with the law and the --var pairs when given).
 """
 import argparse
 import math
@@ -56,6 +59,7 @@ def cases(args):
     if args.law != "constant":
         # only when asked, so that the constant law's directories keep their names
         extra += [("law", args.law), ("hmin", f"{args.hmin:g}")]
+    extra += [tuple(pair) for pair in args.var or []]
     sts = sorted(set(args.St) | {args.table3_St})
     return [sweep.Case(st, args.da, seed, "bridges", extra) for st in sts for seed in args.seeds]
 
@@ -149,7 +153,8 @@ def analyse(all_cases, args):
     ax2.set_ylim(-0.5, max(n, 10) + 0.5)
     ax2.legend(frameon=False, fontsize=7)
     fig.tight_layout()
-    tag = "" if args.law == "constant" else f"_{args.law}"
+    tag = ("" if args.law == "constant" else f"_{args.law}") + "".join(
+        f"_{sweep.safe(k)}{sweep.safe(v)}" for k, v in args.var or [])
     png = os.path.join(args.outdir, f"breakage{tag}.png")
     fig.savefig(png, dpi=120)
     plt.close(fig)
@@ -172,6 +177,9 @@ def parse_args(argv=None):
     ap.add_argument("--law", choices=("constant", "lubrication"), default="constant",
                     help="bridge law (the deck's -var law; lubrication: viscosity from tau by Stokes' law)")
     ap.add_argument("--hmin", type=float, default=0.01, help="lubrication: smallest gap in particle diameters")
+    ap.add_argument("--var", nargs=2, action="append", metavar=("NAME", "VALUE"),
+                    help="another deck variable for every case, -var NAME VALUE (repeatable; part of the "
+                    "case directories' and the outputs' names), e.g. --var centripetal yes")
     ap.add_argument("--jobs", type=int, default=len(os.sched_getaffinity(0)))
     ap.add_argument("--outdir", default=os.path.join(sweep.REPO, "run", "breakage"))
     ap.add_argument("--dry-run", action="store_true", help="list the cases and their state, run nothing")

@@ -544,11 +544,16 @@ BridgeNetwork::Result BridgeNetwork::solve(int nowned, int nall, const double *i
       if (br.cn == 0.0 && g[0] > 0.0) alone_bb += g[0] * g[0];
     }
   }
+  // centripetal: a bridge resists the change of separation the next straight-line drift
+  // makes, g_n - s, not g_n alone: the system's right-hand side is B u* - s n
+  find_stretch(v, dt);
+  for (std::size_t b = 0; b < nb; ++b) gstar_[3 * b] -= stretch_[b];
   const double bb = dot(gstar_, gstar_, ex) + (contacts ? ex.sum(alone_bb) : 0.0);
   if (bb == 0.0) {
     // nothing moves relative to anything: the exact solution is lambda = 0
     for (Bridge &br : bridges_)
       for (int k = 0; k < 3; ++k) br.local[k] = br.lambda[k] = 0.0;
+    for (std::size_t b = 0; b < nb; ++b) gstar_[3 * b] += stretch_[b];
     gend_ = gstar_;
     solved_ = true;
     return res;
@@ -629,11 +634,12 @@ BridgeNetwork::Result BridgeNetwork::solve(int nowned, int nall, const double *i
     for (int k = 0; k < 3; ++k) {
       if (!br.active[k]) continue;
       const double own = resists(br, k) ? x_[3 * b + k] / (coefficient(br, k) * dt) : 0.0;
-      const double e = gend_[3 * b + k] - own;
+      const double e = gend_[3 * b + k] - (k == 0 ? stretch_[b] : 0.0) - own;
       s += e * e;
     }
   }
   res.residual = std::sqrt(ex.sum(s)) / bnorm;
+  for (std::size_t b = 0; b < nb; ++b) gstar_[3 * b] += stretch_[b];  // g* itself again
   res.converged = res.residual <= tol;
   int held = 0;
   for (const Bridge &br : bridges_)
@@ -641,6 +647,26 @@ BridgeNetwork::Result BridgeNetwork::solve(int nowned, int nall, const double *i
   if (contacts) res.held = static_cast<int>(ex.sum(static_cast<double>(held)));
   solved_ = true;
   return res;
+}
+
+// s per bridge (0 unless centripetal, and for contacts): the rate at which a drift by dt
+// with the relative velocity v_i - v_j changes the separation when its normal part is 0,
+// (sqrt(r^2 + |g_t|^2 dt^2) - r) / dt with g_t the orbital relative velocity's tangential part
+void BridgeNetwork::find_stretch(const double *v, double dt)
+{
+  stretch_.assign(bridges_.size(), 0.0);
+  if (!centripetal_) return;
+  for (std::size_t b = 0; b < bridges_.size(); ++b) {
+    const Bridge &br = bridges_[b];
+    if (br.contact) continue;
+    const double *vi = v + 3 * static_cast<std::size_t>(br.i), *vj = v + 3 * static_cast<std::size_t>(br.j);
+    double dv[3];
+    for (int k = 0; k < 3; ++k) dv[k] = vi[k] - vj[k];
+    if (dim_ == 2) dv[2] = 0.0;
+    const double gn = dot3(dv, br.n);
+    const double tt = std::max(0.0, dot3(dv, dv) - gn * gn) * dt * dt;
+    stretch_[b] = tt / (dt * (br.r + std::sqrt(br.r * br.r + tt)));
+  }
 }
 
 double BridgeNetwork::dissipation() const

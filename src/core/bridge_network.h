@@ -71,6 +71,15 @@
    (hold contacts left approaching, let go of those that pull; at most 20 passes). Every impulse
    acts along bridges only, so momentum is conserved as before.
 
+   Centripetal correction (optional, set_centripetal): with the geometry frozen over the
+   step and the particles then moved in straight lines, a pair turning at omega is pulled
+   apart by r (omega dt)^2 / 2 per step, which a viscous bridge cannot undo: 1 + dt/(2 tau)
+   times the continuous-time centrifugal separation omega^2 r tau. With the correction a
+   bridge (not a contact) resists the drift's change of separation instead of g_n alone:
+   lambda_n = c_n dt (g_n - s), s = (sqrt(r^2 + |g_t|^2 dt^2) - r)/dt, g_t the tangential
+   part of v_i - v_j (no spins) before the solve. Only the right-hand side changes
+   (B u* - s n); momentum, angular momentum and dissipation() stay exact.
+
    A contact without a bridge (cn = ct = 0, e.g. a wet particle overlapping a dry one) has
    no viscous part: its normal component exists only while it is held (lambda_n = mu), so
    it exerts nothing unless the solve would leave its pair approaching. */
@@ -163,6 +172,12 @@ class BridgeNetwork {
 
   const std::vector<Bridge> &bridges() const { return bridges_; }
 
+  // Centripetal correction (off by default; header comment): every bridge that is not a
+  // contact resists the change of separation of the next straight-line drift, g_n - s,
+  // s = (sqrt(r^2 + |g_t|^2 dt^2) - r)/dt from the velocities at the solve's start.
+  void set_centripetal(bool on) { centripetal_ = on; }
+  bool centripetal() const { return centripetal_; }
+
   // Sum over this process's bridges of lambda . (g* + g)/2, g* and g the bridge's relative
   // velocities before and after the last solve (0 if the bridges changed since). Summed
   // over processes it is exactly minus the change of kinetic energy (translational plus
@@ -175,6 +190,7 @@ class BridgeNetwork {
  private:
   void scatter(const std::vector<double> &lam);
   void find_rows(int nall, BridgeExchange &ex);
+  void find_stretch(const double *v, double dt);
   void apply_inverse_mass(int nowned, const double *inv_mass, const double *inv_inertia);
   void gather(const double *dv, int stride, const double *dw, std::vector<double> &g) const;
   void apply(const std::vector<double> &p, std::vector<double> &q, int nowned,
@@ -205,6 +221,8 @@ class BridgeNetwork {
   std::vector<double> block_;              // 9 per bridge: inverse of the diagonal block
   std::vector<double> gstar_, gend_;       // 3 per bridge: g before and after the solve
   std::vector<double> gn_star_;            // 1 per bridge: g_n before the solve (contacts)
+  std::vector<double> stretch_;            // 1 per bridge: the centripetal rate s (or 0)
+  bool centripetal_ = false;
   std::vector<double> soft_, soft_normal_; // contact solve: resistances 1/(c dt) (below)
   std::vector<std::size_t> kinked_;        // contact solve: the contact normals' indices
   std::vector<double> x_, r_, z_, p_, q_;  // CG vectors, 3 per bridge

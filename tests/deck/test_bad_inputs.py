@@ -375,6 +375,7 @@ case("bridges: iterations 0", bridges(CONST + " iterations 0"), "iterations 0 mu
 case("bridges: non-integer iterations", bridges(CONST + " iterations 2.5"), "2.5")
 case("bridges: tangential maybe", bridges(CONST + " tangential maybe"), "tangential 'maybe' is not 'yes' or 'no'")
 case("bridges: contacts maybe", bridges(CONST + " contacts maybe"), "contacts 'maybe' is not 'yes' or 'no'")
+case("bridges: centripetal 1", bridges(CONST + " centripetal 1"), "centripetal '1' is not 'yes' or 'no'")
 case("bridges: unknown keyword", bridges(CONST + " capillary 1"), "Unknown fix binder/bridges keyword 'capillary'")
 case("bridges: keyword without value", bridges(CONST + " rupture"), "keyword 'rupture' needs a value")
 case("bridges: unknown law", bridges("law sticky tau 0.1"), "Unknown fix binder/bridges law 'sticky'")

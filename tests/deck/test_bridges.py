@@ -7,7 +7,8 @@
    on the step the gap comes within 'form'; 5. a cluster across the periodic (Lees-Edwards)
    and processor boundaries, 1 vs 2 ranks; 6. restart; 7. virial; 8. capture of dry disks;
    9. contacts: the solve does not leave an overlapping bridged pair approaching; 10. nor a
-   wet disk approaching a dry one it overlaps
+   wet disk approaching a dry one it overlaps; 11. centripetal: a rigidly turning bridged
+   pair keeps its separation
    (bad input: test_bad_inputs.py)."""
 import math
 import os
@@ -743,6 +744,48 @@ for flag, nprocs in (("yes", 1), ("yes", 2), ("no", 1)):
                 and drift < 1e-14 and one_bridge,
                 f"{label}: approach {approach:.1e} (v_A {rows[-1]['v_u1']:.6f}, v_B {rows[-1]['v_u2']:.6f}, "
                 f"v_C {rows[-1]['v_u3']:.6f}), held {held}; momentum drift {drift:.1e}")
+
+
+# 11. centripetal: two touching bridged discs (d = m = 1) turning rigidly about their centre
+# at omega (orbit and spins), moved by fix nve/sphere. In continuous time the pair separates
+# at omega^2 r tau, 2 pi omega tau per revolution to leading order in omega tau; with the
+# geometry frozen over the step the straight-line drift adds r (omega dt)^2/2 per step,
+# which the bridge cannot undo (1 + dt/(2 tau) times as much in all). The Table 2 regime:
+# omega tau = 5e-4, dt/tau = 36 (349 steps a revolution). 'centripetal yes' makes the bridge
+# resist the drift's separation change: within 10 % of the continuous-time value.
+def rotating_pair(flag):
+    tau, omega = 0.01, 0.05    # omega tau = 5e-4
+    dt = 36 * tau
+    steps = round(2 * math.pi / (omega * dt))
+    deck = head(cutoff=3.0) + f"""region box block -10 10 -10 10 -0.5 0.5 units box
+create_box 1 box
+create_atoms 1 single -0.5 0 0 units box
+create_atoms 1 single 0.5 0 0 units box
+set group all diameter 1.0
+set group all mass 1.0
+group one id 1
+group two id 2
+velocity one set 0 {-0.5 * omega!r} 0
+velocity two set 0 {0.5 * omega!r} 0
+set group all omega 0 0 {omega!r}
+{tail()}
+fix br all binder/bridges law constant tau {tau} form 1e-9 centripetal {flag}
+timestep {dt}
+variable r equal sqrt((x[2]-x[1])^2+(y[2]-y[1])^2)
+thermo_style custom step v_r f_br[1]
+thermo_modify norm no format float %.17g
+thermo {steps}
+run {steps}
+"""
+    rows = thermo(run_ok(deck)[0])
+    return (rows[-1]["v_r"] - 1.0) / (2 * math.pi * omega * tau), rows[-1]["f_br[1]"]
+
+
+for flag, lo, hi in (("no", 0.9 * 19, 1.1 * 19), ("yes", 0.9, 1.1)):
+    ratio, nb = rotating_pair(flag)
+    c.check(lo < ratio < hi and nb == 1,
+            f"rotating pair, centripetal {flag}: stretch of one revolution {ratio:.3f} x 2 pi omega tau r "
+            f"(expected {lo:.2f}-{hi:.2f}), bridges {nb:g}")
 
 
 c.finish()

@@ -1,7 +1,7 @@
 """examples/agglomerate/breakage.py on a tiny grid (St_def 0.2 and 2, d_a 0.10, 2 seeds, 2
 strain units, rupture gap 0.001 d so that some agglomerates break within the run): every
 case runs with the bridge model and the rupture gap asked for (the lubrication law's cases
-are named apart); the Table 3 and Table 4
+and those of another deck variable, --var, are named apart); the Table 3 and Table 4
 cells (number unbroken, E and m_a/m_a0 over the unbroken) agree with what the test reads
 itself from each case's agg.fragments.dat; run again, nothing is rerun; a bad rupture gap
 is refused with an ERROR.
@@ -116,6 +116,10 @@ c.check(rc == 0 and again == mtimes and "0 to run" in stderr, f"second run rerun
 rc, stdout, stderr = run(out, *GRID, "--law", "lubrication", "--dry-run")
 c.check(rc == 0 and stdout.count("_bridges_rupture0.001_lawlubrication_hmin0.01") == 4 and "4 to run" in stdout,
         f"--law lubrication: its own four cases, named after the law and hmin (exit {rc})")
+
+rc, stdout, stderr = run(out, *GRID, "--var", "centripetal", "yes", "--dry-run")
+c.check(rc == 0 and stdout.count("_bridges_rupture0.001_centripetalyes ") == 4 and "4 to run" in stdout,
+        f"--var centripetal yes: its own four cases, named after the variable (exit {rc})")
 
 rc, stdout, stderr = run(os.path.join(tmp, "bad"), *GRID[:-4], "--rupture", "-1")
 c.check(rc != 0 and "ERROR: --rupture -1 must be positive" in stdout + stderr,

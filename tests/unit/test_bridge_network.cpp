@@ -1213,6 +1213,122 @@ TEST(BridgeNetwork, ContactClusterFinishedByActiveSet)
 // ---------------------------------------------------------------------------------------
 // Laws
 
+// ---------------------------------------------------------------------------------------
+// Centripetal correction (BridgeNetwork::set_centripetal)
+
+// A bridged pair turning rigidly about its centre (orbit and spins at omega), moved in
+// straight lines by dt after each solve as fix nve/sphere moves it. In continuous time the
+// centrifugal acceleration omega^2 r/2 of each particle against the normal damping (relative
+// normal velocity relaxing with tau) separates the pair at omega^2 r tau, i.e.
+// 2 pi omega tau r per revolution to leading order in omega tau. With the geometry frozen
+// over the step the drift adds r (omega dt)^2 / 2 per step, pi omega dt r per revolution,
+// which the normal resistance cannot undo; the correction makes the bridge resist the
+// separation change of the drift itself. Returns the stretch of one revolution over its
+// leading-order exact value.
+double rotating_pair_stretch(double omega_tau, double dt_over_tau, bool centripetal)
+{
+  const double tau = 1.0, R = 0.5, m = 1.0, I = 0.5 * m * R * R;
+  const double omega = omega_tau / tau, dt = dt_over_tau * tau;
+  Particles P;
+  P.add({-0.5, 0.0, 0.0}, R, m, I);
+  P.add({0.5, 0.0, 0.0}, R, m, I);
+  P.v = {0.0, -0.5 * omega, 0.0, 0.0, 0.5 * omega, 0.0};
+  P.w = {0.0, 0.0, omega, 0.0, 0.0, omega};
+  const Vec3 p0 = P.momentum(), L0 = P.angular_momentum();
+  const wetagg::BridgeCoefficients c = wetagg::constant_bridge_law(m, m, tau);
+  BridgeNetwork net(2);
+  net.set_centripetal(centripetal);
+  SerialExchange ex;
+  const long steps = std::lround(2.0 * M_PI / (omega * dt));
+  for (long k = 0; k < steps; ++k) {
+    for (int d = 0; d < 6; ++d) P.x[d] += P.v[d] * dt;
+    net.clear();
+    net.add(0, 1, &P.x[0], &P.x[3], R, R, c.cn, c.ct);
+    const BridgeNetwork::Result res =
+        net.solve(2, 2, P.im.data(), P.iI.data(), P.v.data(), P.w.data(), dt, 1e-10, 50, ex);
+    EXPECT_TRUE(res.converged) << "step " << k;
+    if (!res.converged) return 0.0;
+  }
+  const Vec3 p = P.momentum(), L = P.angular_momentum();
+  for (int e = 0; e < 3; ++e) {
+    EXPECT_NEAR(p[e], p0[e], 1e-15);
+    EXPECT_NEAR(L[e], L0[e], 1e-12 * std::fabs(L0[2]));
+  }
+  const double stretch = std::hypot(P.x[3] - P.x[0], P.x[4] - P.x[1]) - 1.0;
+  const double exact = 2.0 * M_PI * omega_tau * 1.0;
+  std::printf("[rotating pair] omega tau %g, dt/tau %g, centripetal %s: %ld steps, stretch per "
+              "revolution %.4e = %.3f x 2 pi omega tau r\n",
+              omega_tau, dt_over_tau, centripetal ? "yes" : "no", steps, stretch, stretch / exact);
+  return stretch / exact;
+}
+
+TEST(BridgeNetwork, CentripetalKeepsARotatingPairTogether)
+{
+  // the Table 2 regime: St_def 0.018 (tau = 0.001), dt about 0.036, local rotation about 0.5;
+  // uncorrected, the drift's pi omega dt r per revolution comes on top: 1 + dt/(2 tau) x
+  EXPECT_NEAR(rotating_pair_stretch(5e-4, 36.0, false) / 19.0, 1.0, 0.1);
+  EXPECT_NEAR(rotating_pair_stretch(5e-4, 1.0, false) / 1.5, 1.0, 0.01);
+  EXPECT_NEAR(rotating_pair_stretch(5e-4, 36.0, true), 1.0, 0.1);
+  EXPECT_NEAR(rotating_pair_stretch(5e-4, 1.0, true), 1.0, 0.01);
+}
+
+// On the random clusters: momenta to round-off, dissipation() still exactly minus the
+// change of kinetic energy, and the corrected backward-Euler equation
+// lambda_n = c_n dt (g_n - s) (tangential components unchanged) to the tolerance.
+void centripetal_cluster_checks(int dim)
+{
+  const double dt = 1.0, tol = 1e-10;
+  Cluster c = make_cluster(dim, 4321u + dim);
+  const int N = c.P.n();
+  SerialExchange ex;
+  Particles P = c.P;
+  const Vec3 p0 = P.momentum(), L0 = P.angular_momentum();
+  const double ke0 = P.kinetic();
+  // s per link from the velocities before the solve, computed here independently
+  std::vector<double> s(c.links.size());
+  for (std::size_t b = 0; b < c.links.size(); ++b) {
+    const Link &l = c.links[b];
+    const Geometry G = geometry(P, l);
+    Vec3 dv;
+    for (int k = 0; k < 3; ++k) dv[k] = P.v[3 * l.i + k] - P.v[3 * l.j + k];
+    if (dim == 2) dv[2] = 0.0;
+    const double gn = dot(dv, G.n), vt2 = dot(dv, dv) - gn * gn, r = G.ai + G.aj;
+    s[b] = (std::sqrt(r * r + vt2 * dt * dt) - r) / dt;
+  }
+  BridgeNetwork net(dim);
+  net.set_centripetal(true);
+  build(net, P, c.links);
+  const BridgeNetwork::Result res =
+      net.solve(N, N, P.im.data(), P.iI.data(), P.v.data(), P.w.data(), dt, tol, 1000, ex);
+  EXPECT_TRUE(res.converged);
+  const Vec3 p = P.momentum(), L = P.angular_momentum();
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_LE(std::fabs(p[k] - p0[k]), 1e-12 * P.momentum_scale());
+    EXPECT_LE(std::fabs(L[k] - L0[k]), 1e-12 * P.angular_scale());
+  }
+  EXPECT_NEAR(P.kinetic() - ke0, -net.dissipation(), 1e-12 * ke0);
+  double worst = 0.0, scale = 0.0;
+  for (std::size_t b = 0; b < c.links.size(); ++b) {
+    const Bridge &br = net.bridges()[b];
+    const double gn = dot(relative_velocity(P, c.links[b]), geometry(P, c.links[b]).n);
+    worst = std::max(worst, std::fabs(br.local[0] / (c.links[b].cn * dt) - (gn - s[b])));
+    scale = std::max(scale, s[b]);
+  }
+  EXPECT_GT(scale, 0.0);
+  EXPECT_LE(worst, 1e-8 * scale);
+  std::printf("[centripetal cluster %dD] %d iterations, largest s %.3e, worst miss of "
+              "lambda_n/(c dt) = g_n - s: %.2e\n", dim, res.iterations, scale, worst);
+}
+
+TEST(BridgeNetwork, CentripetalCluster2D)
+{
+  centripetal_cluster_checks(2);
+}
+TEST(BridgeNetwork, CentripetalCluster3D)
+{
+  centripetal_cluster_checks(3);
+}
+
 TEST(BridgeLaws, ConstantLaw)
 {
   const wetagg::BridgeCoefficients c = wetagg::constant_bridge_law(1.0, 3.0, 0.5);
