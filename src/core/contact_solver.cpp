@@ -23,6 +23,7 @@ bool ContactSolver::add(int i, int j, const double *n, double arm, double since,
   c.network = network;
   c.weight = 1.0;
   c.impulse = 0.0;
+  current_.push_back(static_cast<int>(contacts_.size()));
   contacts_.push_back(c);
   return true;
 }
@@ -49,9 +50,9 @@ void ContactSolver::add_candidate(int i, int j, const double *n, double arm, dou
 
 bool ContactSolver::network_pushed(const double *const *v, const double *dv, double threshold) const
 {
-  for (std::size_t k = 0; k < contacts_.size(); ++k) {
+  for (const int k : current_) {
     const Contact &c = contacts_[k];
-    if (c.network && !c.later && normal_velocity(c, v, dv) < -threshold) return true;
+    if (c.network && normal_velocity(c, v, dv) < -threshold) return true;
   }
   for (const Contact &c : candidates_)
     if (c.network && normal_velocity(c, v, dv) < -threshold) return true;
@@ -61,7 +62,10 @@ bool ContactSolver::network_pushed(const double *const *v, const double *dv, dou
 int ContactSolver::activate(const double *const *v, const double *dv, double threshold,
                             bool whole_network)
 {
+  apgd_end();
   const std::size_t solved = contacts_.size();
+  std::vector<int> &joined = spare_;    // the new entries' indices, in the order they are made
+  joined.clear();
   auto collide_again = [&](Contact c, double g) {
     c.g0 = g;
     c.target = -c.e * g;
@@ -69,18 +73,24 @@ int ContactSolver::activate(const double *const *v, const double *dv, double thr
     c.since = 0.0;
     c.weight = 1.0;
     c.later = false;
+    joined.push_back(static_cast<int>(contacts_.size()));
     contacts_.push_back(c);
   };
   // a network pair joins the new phase with its whole network, or with the others pushed
   auto joins = [&](const Contact &c, double g) { return (whole_network && c.network) || g < -threshold; };
-  for (std::size_t k = 0; k < solved; ++k) {
-    if (contacts_[k].later) continue;    // only the newest entry of a pair speaks for it
+  // only the newest entry of a pair speaks for it: current_ lists those, ascending, so the
+  // pairs that collide again are appended in the order of their earlier entries
+  std::size_t stay = 0;
+  for (const int k : current_) {
     const double g = normal_velocity(contacts_[k], v, dv);
     if (joins(contacts_[k], g)) {
       contacts_[k].later = true;
       collide_again(contacts_[k], g);
+    } else {
+      current_[stay++] = k;
     }
   }
+  current_.resize(stay);
   std::size_t keep = 0;
   for (std::size_t q = 0; q < candidates_.size(); ++q) {
     const double g = normal_velocity(candidates_[q], v, dv);
@@ -90,6 +100,7 @@ int ContactSolver::activate(const double *const *v, const double *dv, double thr
       candidates_[keep++] = candidates_[q];
   }
   candidates_.resize(keep);
+  current_.insert(current_.end(), joined.begin(), joined.end());    // all above the others
   next_phase_ = solved;
   return static_cast<int>(contacts_.size() - solved);
 }
@@ -109,6 +120,7 @@ bool ContactSolver::set_weights(const std::vector<double> &sums, const double *i
 {
   // D - A diagonally dominant for the diagonal D = diag(1/w): the preconditioned
   // (Richardson) iteration contracts for every mass ratio and contact geometry
+  apgd_end();
   coupled_.clear();
   for (std::size_t k = phase_start_; k < contacts_.size(); ++k) {
     Contact &c = contacts_[k];
@@ -127,6 +139,13 @@ inline double ContactSolver::normal_velocity(const Contact &c, const double *con
   const double *vi = v[c.i], *vj = v[c.j], *di = dv + 3 * c.i, *dj = dv + 3 * c.j;
   return (vi[0] + di[0] - vj[0] - dj[0]) * c.n[0] + (vi[1] + di[1] - vj[1] - dj[1]) * c.n[1] +
       (vi[2] + di[2] - vj[2] - dj[2]) * c.n[2];
+}
+
+inline double ContactSolver::hot_velocity(const Hot &h, const double *const *v, const double *dv)
+{
+  const double *vi = v[h.i], *vj = v[h.j], *di = dv + 3 * h.i, *dj = dv + 3 * h.j;
+  return (vi[0] + di[0] - vj[0] - dj[0]) * h.n[0] + (vi[1] + di[1] - vj[1] - dj[1]) * h.n[1] +
+      (vi[2] + di[2] - vj[2] - dj[2]) * h.n[2];
 }
 
 inline double ContactSolver::violation(const Contact &c, double g) const
@@ -177,6 +196,19 @@ int ContactSolver::worst_contact(const double *const *v, const double *dv, doubl
 {
   int worst = -1;
   violation = 0.0;
+  if (hot_current_) {
+    // during the accelerated iterations: the same numbers from their contiguous copy
+    for (std::size_t q = 0; q < hot_.size(); ++q) {
+      const Hot &h = hot_[q];
+      const double g = hot_velocity(h, v, dv);
+      const double miss = h.impulse > 0.0 ? std::fabs(g - h.target) : std::max(0.0, h.target - g);
+      if (miss > violation) {
+        violation = miss;
+        worst = coupled_[q];
+      }
+    }
+    return worst;
+  }
   for (int k : coupled_) {
     const double miss = this->violation(contacts_[k], normal_velocity(contacts_[k], v, dv));
     if (miss > violation) {
@@ -193,6 +225,7 @@ void ContactSolver::apgd_begin(const double *dvx, double *dvy, int nall, const d
   xnew_.resize(coupled_.size());
   hot_.resize(coupled_.size());
   touched_.clear();
+  if (seen_.size() < static_cast<std::size_t>(nall)) seen_.resize(nall, 0);
   // what the iterations read of each coupled pair, contiguous and in their order, and
   // the pairs' particles, each once (apgd_advance copies their increments)
   for (std::size_t q = 0; q < coupled_.size(); ++q) {
@@ -207,13 +240,23 @@ void ContactSolver::apgd_begin(const double *dvx, double *dvy, int nall, const d
     h.inv_j = inv_mass[c.j];
     h.impulse = c.impulse;
     yimp_[q] = c.impulse;
-    touched_.push_back(c.i);
-    touched_.push_back(c.j);
+    for (const int p : {c.i, c.j})
+      if (!seen_[p]) {
+        seen_[p] = 1;
+        touched_.push_back(p);
+      }
   }
+  for (const int p : touched_) seen_[p] = 0;
   for (int d = 0; d < 3 * nall; ++d) dvy[d] = dvx[d];
   theta_ = 1.0;
-  std::sort(touched_.begin(), touched_.end());
-  touched_.erase(std::unique(touched_.begin(), touched_.end()), touched_.end());
+  hot_current_ = true;
+}
+
+void ContactSolver::apgd_end()
+{
+  if (!hot_current_) return;
+  for (std::size_t q = 0; q < hot_.size(); ++q) contacts_[coupled_[q]].impulse = hot_[q].impulse;
+  hot_current_ = false;
 }
 
 double ContactSolver::apgd_gradient_step(const double *const *v, const double *dvy, int nowned)
@@ -224,9 +267,7 @@ double ContactSolver::apgd_gradient_step(const double *const *v, const double *d
   double restart = 0.0;
   for (std::size_t q = 0; q < hot_.size(); ++q) {
     const Hot &h = hot_[q];
-    const double *vi = v[h.i], *vj = v[h.j], *di = dvy + 3 * h.i, *dj = dvy + 3 * h.j;
-    const double g = (vi[0] + di[0] - vj[0] - dj[0]) * h.n[0] + (vi[1] + di[1] - vj[1] - dj[1]) * h.n[1] +
-        (vi[2] + di[2] - vj[2] - dj[2]) * h.n[2];
+    const double g = hot_velocity(h, v, dvy);
     const double grad = g - h.target;
     xnew_[q] = std::max(0.0, yimp_[q] - h.wmu * grad);
     const double share = (h.i < nowned && h.j < nowned) ? 1.0 : 0.5;
@@ -251,7 +292,6 @@ void ContactSolver::apgd_advance(double restart_sum, double *dvx, double *dvy, i
     Hot &h = hot_[q];
     const double step = xnew_[q] - h.impulse;
     h.impulse = xnew_[q];
-    contacts_[coupled_[q]].impulse = xnew_[q];
     yimp_[q] = xnew_[q] + beta * step;
     xnew_[q] = step;    // kept for the extrapolated increments below
     if (step == 0.0) continue;
@@ -262,8 +302,8 @@ void ContactSolver::apgd_advance(double restart_sum, double *dvx, double *dvy, i
       for (int d = 0; d < 3; ++d) dvx[3 * h.j + d] -= pj * h.n[d];
   }
   // dvy = dvx + beta M^-1 J^T (x_new - x_old)
-  for (int p : touched_) {
-    if (p >= nowned) break;    // sorted: the rest are not owned
+  for (const int p : touched_) {
+    if (p >= nowned) continue;
     for (int d = 0; d < 3; ++d) dvy[3 * p + d] = dvx[3 * p + d];
   }
   if (beta == 0.0) return;
@@ -280,6 +320,7 @@ void ContactSolver::apgd_advance(double restart_sum, double *dvx, double *dvy, i
 
 void ContactSolver::displacements(double *dx, const double *inv_mass, int nowned)
 {
+  apgd_end();
   held_.assign(static_cast<size_t>(nowned), 0);
   for (const Contact &c : contacts_) {
     if (c.since > 0.0 || c.impulse <= 0.0) continue;

@@ -54,6 +54,8 @@ class ContactSolver {
   void clear()
   {
     contacts_.clear();
+    current_.clear();
+    hot_current_ = false;
     candidates_.clear();
     phase_start_ = next_phase_ = 0;
   }
@@ -83,7 +85,11 @@ class ContactSolver {
   // Starts the phase prepared by activate(). On several ranks, call it on every rank as
   // soon as any rank added a pair, so all ranks freeze the same earlier impulses.
   void begin_phase() { phase_start_ = next_phase_; }
-  std::vector<Contact> &contacts() { return contacts_; }
+  std::vector<Contact> &contacts()
+  {
+    apgd_end();
+    return contacts_;
+  }
 
   // Per particle (below 'n') the sum S_i of sqrt(mu) over its contacts seen here.
   void coupling(int n, std::vector<double> &sums) const;
@@ -118,6 +124,10 @@ class ContactSolver {
   void apgd_begin(const double *dvx, double *dvy, int nall, const double *inv_mass);
   double apgd_gradient_step(const double *const *v, const double *dvy, int nowned);
   void apgd_advance(double restart_sum, double *dvx, double *dvy, int nowned);
+  // Ends the iterations: the impulses, kept in their contiguous copy while they run, go
+  // back to contacts(). Call it before reading contacts() after apgd_begin (set_weights,
+  // activate and displacements call it themselves; a second call does nothing).
+  void apgd_end();
 
   // Position corrections that make each fresh collision act at its moment of contact:
   // the velocity change of pair k has acted for its time 'since', so particle i moves
@@ -140,14 +150,19 @@ class ContactSolver {
   std::vector<int> coupled_;        // pairs sharing a particle with another pair
   std::vector<double> change_;      // impulse changes of one sweep
   std::vector<double> yimp_, xnew_;  // extrapolated and projected impulses (APGD)
-  std::vector<int> touched_;        // particles of the coupled pairs, sorted, each once (APGD)
+  std::vector<int> current_;        // the entries that speak for their pairs (not 'later'), ascending
+  std::vector<int> spare_;          // activate(): the entries it makes
+  std::vector<int> touched_;        // particles of the coupled pairs, each once (APGD)
+  std::vector<char> seen_;          // apgd_begin(): marks while collecting touched_ (all 0 between)
   std::vector<char> held_;          // owned particles with a persistent impulse (displacements)
   struct Hot {                      // a coupled pair as the APGD iterations read it
     int i, j;
     double n[3], wmu, target, inv_i, inv_j, impulse;
   };
   std::vector<Hot> hot_;
+  static double hot_velocity(const Hot &h, const double *const *v, const double *dv);
   double theta_ = 1.0;
+  bool hot_current_ = false;        // between apgd_begin and apgd_end: hot_ holds the impulses
 };
 
 }    // namespace wetagg
