@@ -46,7 +46,6 @@ PairHardOverlap::PairHardOverlap(LAMMPS *lmp) :
   restartinfo = 1;
   writedata = 1;    // 'Pair Coeffs' (I I e) or with 'write_data ... pair ij' 'PairIJ Coeffs'
   no_virial_fdotr_compute = 1;    // virial is tallied pair by pair from the impulses
-  solver.track_moves(true);    // unpack_forward_comm reports the ghosts whose increments change
   nextra = NEXTRA;    // compute pair: collisions, fresh contacts, overlap sum, sweeps, unconverged,
                       // steps with a deep overlap, deepest overlap
   pvector = new double[nextra];
@@ -526,10 +525,6 @@ void PairHardOverlap::unpack_forward_comm(int n, int first, double *buf)
       counts[i] = buf[m++];
     } else {
       double *dst = comm_mode == COMM_EXTRAPOLATED ? dvy.data() : dv.data();
-      // a ghost whose increment changes is reported to the solver (ContactSolver::track_moves)
-      if (comm_mode == COMM_INCREMENTS &&
-          (dst[3 * i] != buf[m] || dst[3 * i + 1] != buf[m + 1] || dst[3 * i + 2] != buf[m + 2]))
-        solver.note_moved(i);
       dst[3 * i] = buf[m++];
       dst[3 * i + 1] = buf[m++];
       dst[3 * i + 2] = buf[m++];

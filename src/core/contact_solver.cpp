@@ -91,30 +91,15 @@ int ContactSolver::activate(const double *const *v, const double *dv, double thr
     }
   }
   current_.resize(stay);
-  // with moves tracked, a candidate neither of whose particles moved since the last look
-  // has the same normal velocity as then, when it did not join: it does not join now
-  if (track_moved_)
-    for (std::size_t k = phase_start_; k < solved; ++k) {
-      note_moved(contacts_[k].i);
-      note_moved(contacts_[k].j);
-    }
-  auto still = [&](const Contact &c) {
-    return track_moved_ && !(whole_network && c.network) && !was_moved(c.i) && !was_moved(c.j);
-  };
   std::size_t keep = 0;
   for (std::size_t q = 0; q < candidates_.size(); ++q) {
-    if (!still(candidates_[q])) {
-      const double g = normal_velocity(candidates_[q], v, dv);
-      if (joins(candidates_[q], g)) {
-        collide_again(candidates_[q], g);
-        continue;
-      }
-    }
-    if (keep != q) candidates_[keep] = candidates_[q];
-    ++keep;
+    const double g = normal_velocity(candidates_[q], v, dv);
+    if (joins(candidates_[q], g))
+      collide_again(candidates_[q], g);
+    else
+      candidates_[keep++] = candidates_[q];
   }
   candidates_.resize(keep);
-  forget_moves();
   current_.insert(current_.end(), joined.begin(), joined.end());    // all above the others
   next_phase_ = solved;
   return static_cast<int>(contacts_.size() - solved);

@@ -56,7 +56,6 @@ class ContactSolver {
     contacts_.clear();
     current_.clear();
     hot_current_ = false;
-    forget_moves();
     candidates_.clear();
     phase_start_ = next_phase_ = 0;
   }
@@ -83,19 +82,6 @@ class ContactSolver {
   // Returns how many were added; the caller then solves again.
   bool network_pushed(const double *const *v, const double *dv, double threshold) const;
   int activate(const double *const *v, const double *dv, double threshold, bool whole_network = false);
-  // Optional bookkeeping that spares activate() the candidates whose particles did not move:
-  // with track_moves(true) the caller promises to report every particle whose increment it
-  // changed outside this solver since the last activate() (ghosts updated by communication);
-  // the solver adds the particles of the phase it solved itself.
-  void track_moves(bool on) { track_moved_ = on; }
-  void note_moved(int p)
-  {
-    if (p >= static_cast<int>(moved_.size())) moved_.resize(static_cast<std::size_t>(p) + 1, 0);
-    if (!moved_[p]) {
-      moved_[p] = 1;
-      moved_list_.push_back(p);
-    }
-  }
   // Starts the phase prepared by activate(). On several ranks, call it on every rank as
   // soon as any rank added a pair, so all ranks freeze the same earlier impulses.
   void begin_phase() { phase_start_ = next_phase_; }
@@ -177,15 +163,6 @@ class ContactSolver {
   static double hot_velocity(const Hot &h, const double *const *v, const double *dv);
   double theta_ = 1.0;
   bool hot_current_ = false;        // between apgd_begin and apgd_end: hot_ holds the impulses
-  bool track_moved_ = false;        // track_moves()
-  std::vector<char> moved_;         // particles moved since the last activate() (all 0 between)
-  std::vector<int> moved_list_;     // their indices
-  bool was_moved(int p) const { return p < static_cast<int>(moved_.size()) && moved_[p]; }
-  void forget_moves()
-  {
-    for (const int p : moved_list_) moved_[p] = 0;
-    moved_list_.clear();
-  }
 };
 
 }    // namespace wetagg
