@@ -447,8 +447,18 @@ bool PairHardOverlap::solve_contacts(int nlocal, int nall, double accept)
   ++sweeps_done;
   if (!multi) return true;
 
-  comm_mode = COMM_INCREMENTS;
-  wetagg::compat::forward_comm(comm, this);
+  // the iterations read the increments of the coupled pairs' particles only: where no rank
+  // has a ghost among them (an agglomerate inside one rank's domain, away from periodic
+  // images), the exchanges between iterations carry nothing anyone reads
+  const int ghosts_local = solver.coupled_ghosts(nlocal) ? 1 : 0;
+  int ghosts = 0;
+  MPI_Allreduce(&ghosts_local, &ghosts, 1, MPI_INT, MPI_MAX, world);
+  auto exchange = [&](decltype(comm_mode) mode) {
+    if (!ghosts) return;
+    comm_mode = mode;
+    wetagg::compat::forward_comm(comm, this);
+  };
+  exchange(COMM_INCREMENTS);
   double worst = 0.0, local = solver.residual(v, dv.data());
   MPI_Allreduce(&local, &worst, 1, MPI_DOUBLE, MPI_MAX, world);
   if (worst <= accept) return true;
@@ -461,14 +471,12 @@ bool PairHardOverlap::solve_contacts(int nlocal, int nall, double accept)
     solver.apgd_advance(restart, dv.data(), dvy.data(), nlocal);
     ++sweeps_done;
     if (sweeps_done % 4 == 0 || sweeps_done >= max_sweeps) {
-      comm_mode = COMM_INCREMENTS;
-      wetagg::compat::forward_comm(comm, this);
+      exchange(COMM_INCREMENTS);
       local = solver.residual(v, dv.data());
       MPI_Allreduce(&local, &worst, 1, MPI_DOUBLE, MPI_MAX, world);
       if (worst <= accept) return true;
     }
-    comm_mode = COMM_EXTRAPOLATED;
-    wetagg::compat::forward_comm(comm, this);
+    exchange(COMM_EXTRAPOLATED);
   }
   return false;
 }

@@ -178,6 +178,13 @@ void ContactSolver::sweep(const double *const *v, double *dv, const double *inv_
   }
 }
 
+bool ContactSolver::coupled_ghosts(int nowned) const
+{
+  for (const int k : coupled_)
+    if (contacts_[k].i >= nowned || contacts_[k].j >= nowned) return true;
+  return false;
+}
+
 double ContactSolver::largest_approach() const
 {
   double top = 0.0;

@@ -110,6 +110,9 @@ class ContactSolver {
   // speed, a persistent contact that barely approaches would never count as converged.
   double residual(const double *const *v, const double *dv) const;
   double largest_approach() const;
+  // Whether a coupled pair of the phase (after set_weights) has a particle at or above nowned
+  // (a ghost or periodic image): only then do its iterations need the increments exchanged.
+  bool coupled_ghosts(int nowned) const;
   // The coupled pair that misses its target most (an index into contacts(), -1 if none),
   // with its miss in 'violation': which atoms to name when a solve does not converge.
   int worst_contact(const double *const *v, const double *dv, double &violation) const;
