@@ -148,10 +148,10 @@ inline double ContactSolver::hot_velocity(const Hot &h, const double *const *v, 
       (vi[2] + di[2] - vj[2] - dj[2]) * h.n[2];
 }
 
-inline double ContactSolver::violation(const Contact &c, double g) const
+inline double ContactSolver::violation(double impulse, double target, double g)
 {
   // target met exactly while pushing, or exceeded without a push
-  return c.impulse > 0.0 ? std::fabs(g - c.target) : std::max(0.0, c.target - g);
+  return impulse > 0.0 ? std::fabs(g - target) : std::max(0.0, target - g);
 }
 
 void ContactSolver::sweep(const double *const *v, double *dv, const double *inv_mass, int nowned,
@@ -208,7 +208,7 @@ int ContactSolver::worst_contact(const double *const *v, const double *dv, doubl
     for (std::size_t q = 0; q < hot_.size(); ++q) {
       const Hot &h = hot_[q];
       const double g = hot_velocity(h, v, dv);
-      const double miss = h.impulse > 0.0 ? std::fabs(g - h.target) : std::max(0.0, h.target - g);
+      const double miss = ContactSolver::violation(h.impulse, h.target, g);
       if (miss > violation) {
         violation = miss;
         worst = coupled_[q];
@@ -217,7 +217,8 @@ int ContactSolver::worst_contact(const double *const *v, const double *dv, doubl
     return worst;
   }
   for (int k : coupled_) {
-    const double miss = this->violation(contacts_[k], normal_velocity(contacts_[k], v, dv));
+    const Contact &c = contacts_[k];
+    const double miss = ContactSolver::violation(c.impulse, c.target, normal_velocity(c, v, dv));
     if (miss > violation) {
       violation = miss;
       worst = k;

@@ -145,7 +145,7 @@ class ContactSolver {
 
  private:
   double normal_velocity(const Contact &c, const double *const *v, const double *dv) const;
-  double violation(const Contact &c, double g) const;
+  static double violation(double impulse, double target, double g);
   std::vector<Contact> contacts_;
   std::vector<Contact> candidates_;  // overlapping, not (yet) approaching
   std::size_t phase_start_ = 0;     // contacts of the current phase start here
