@@ -553,7 +553,6 @@ BridgeNetwork::Result BridgeNetwork::solve(int nowned, int nall, const double *i
     // nothing moves relative to anything: the exact solution is lambda = 0
     for (Bridge &br : bridges_)
       for (int k = 0; k < 3; ++k) br.local[k] = br.lambda[k] = 0.0;
-    for (std::size_t b = 0; b < nb; ++b) gstar_[3 * b] += stretch_[b];
     gend_ = gstar_;
     solved_ = true;
     return res;
@@ -639,7 +638,6 @@ BridgeNetwork::Result BridgeNetwork::solve(int nowned, int nall, const double *i
     }
   }
   res.residual = std::sqrt(ex.sum(s)) / bnorm;
-  for (std::size_t b = 0; b < nb; ++b) gstar_[3 * b] += stretch_[b];  // g* itself again
   res.converged = res.residual <= tol;
   int held = 0;
   for (const Bridge &br : bridges_)
@@ -674,7 +672,11 @@ double BridgeNetwork::dissipation() const
   double d = 0.0;
   if (!solved_) return 0.0;
   for (std::size_t b = 0; b < bridges_.size(); ++b)
-    for (int k = 0; k < 3; ++k) d += bridges_[b].local[k] * 0.5 * (gstar_[3 * b + k] + gend_[3 * b + k]);
+    for (int k = 0; k < 3; ++k) {
+      // g* itself: gstar_ holds the right-hand side, less the centripetal rate on the normal
+      const double before = gstar_[3 * b + k] + (k == 0 ? stretch_[b] : 0.0);
+      d += bridges_[b].local[k] * 0.5 * (before + gend_[3 * b + k]);
+    }
   return d;
 }
 

@@ -219,7 +219,7 @@ class BridgeNetwork {
   std::vector<double> work_;               // 6 per particle: impulses, then velocity changes
   std::vector<int> rows_;                  // the particles whose rows of work_ the solve uses (ascending)
   std::vector<double> block_;              // 9 per bridge: inverse of the diagonal block
-  std::vector<double> gstar_, gend_;       // 3 per bridge: g before and after the solve
+  std::vector<double> gstar_, gend_;       // 3 per bridge: the right-hand side B u* - s n, g after
   std::vector<double> gn_star_;            // 1 per bridge: g_n before the solve (contacts)
   std::vector<double> stretch_;            // 1 per bridge: the centripetal rate s (or 0)
   bool centripetal_ = false;
