@@ -42,6 +42,7 @@ PairHardOverlap::PairHardOverlap(LAMMPS *lmp) :
     whole_network(true), max_overlap(0.5), faults(lmp)
 {
   comm_forward = 3;
+  solver.set_warm_start(true);
   single_enable = 0;
   restartinfo = 1;
   writedata = 1;    // 'Pair Coeffs' (I I e) or with 'write_data ... pair ij' 'PairIJ Coeffs'
@@ -93,10 +94,11 @@ void PairHardOverlap::settings(int narg, char **arg)
   while (iarg < narg) {
     const bool known = strcmp(arg[iarg], "sweeps") == 0 || strcmp(arg[iarg], "rule") == 0 ||
         strcmp(arg[iarg], "tolerance") == 0 || strcmp(arg[iarg], "separate") == 0 ||
-        strcmp(arg[iarg], "network") == 0 || strcmp(arg[iarg], "maxoverlap") == 0;
+        strcmp(arg[iarg], "network") == 0 || strcmp(arg[iarg], "maxoverlap") == 0 ||
+        strcmp(arg[iarg], "warm") == 0;
     if (!known)
       error->all(FLERR, "Unknown pair style hard/overlap keyword '{}' (expected rule, sweeps, "
-                 "tolerance, separate, network or maxoverlap)", arg[iarg]);
+                 "tolerance, separate, network, maxoverlap or warm)", arg[iarg]);
     if (iarg + 2 > narg)
       error->all(FLERR, "Pair style hard/overlap keyword '{}' needs a value", arg[iarg]);
     if (strcmp(arg[iarg], "sweeps") == 0) {
@@ -115,6 +117,8 @@ void PairHardOverlap::settings(int narg, char **arg)
         error->all(FLERR, "Pair style hard/overlap separate {} must lie in [0,1]", arg[iarg + 1]);
     } else if (strcmp(arg[iarg], "network") == 0) {
       whole_network = first_of(arg[iarg], arg[iarg + 1], "whole", "layers");
+    } else if (strcmp(arg[iarg], "warm") == 0) {
+      solver.set_warm_start(first_of(arg[iarg], arg[iarg + 1], "yes", "no"));
     } else if (strcmp(arg[iarg], "maxoverlap") == 0) {
       const bool never = strcmp(arg[iarg + 1], "none") == 0;
       max_overlap = never ? 0.0 : utils::numeric(FLERR, arg[iarg + 1], false, lmp);
@@ -352,6 +356,7 @@ void PairHardOverlap::compute(int eflag, int vflag)
     MPI_Allreduce(&added_local, &added, 1, MPI_INT, MPI_SUM, world);
     if (!added) break;
     solver.begin_phase();
+    warm_start(nlocal);
     ++cascades;
   }
   if (!converged) {
@@ -434,6 +439,31 @@ void PairHardOverlap::report_run_counts()
 // projected gradient until every target is met to 'accept' (a velocity) or the step's
 // budget of sweeps is spent. Increments of the extrapolated impulses (dvy) go to the ghosts
 // every iteration, those of the impulses (dv) when the residual is checked.
+// With 'warm yes': the new phase starts from its pairs' impulses of the phase before,
+// scaled to fit this phase's push (ContactSolver::warm_start); dvy is the scratch for the
+// direction's increments, which reach the ghosts only where a hinted pair has one.
+void PairHardOverlap::warm_start(int nlocal)
+{
+  dvy.resize(dv.size());
+  const int flags_local = solver.warm_direction(inv_mass.data(), dvy.data(), nlocal);
+  int flags = 0;
+  MPI_Allreduce(&flags_local, &flags, 1, MPI_INT, MPI_BOR, world);
+  if (!(flags & wetagg::ContactSolver::WARM_ANY)) return;
+  const bool ghosts = flags & wetagg::ContactSolver::WARM_GHOSTS;
+  if (ghosts) {
+    comm_mode = COMM_EXTRAPOLATED;
+    wetagg::compat::forward_comm(comm, this);
+  }
+  double local[2] = {0.0, 0.0}, terms[2] = {0.0, 0.0};
+  solver.warm_terms(atom->v, dv.data(), dvy.data(), nlocal, local);
+  MPI_Allreduce(local, terms, 2, MPI_DOUBLE, MPI_SUM, world);
+  solver.warm_apply(wetagg::ContactSolver::warm_scale(terms), inv_mass.data(), dv.data(), nlocal);
+  if (ghosts) {
+    comm_mode = COMM_INCREMENTS;
+    wetagg::compat::forward_comm(comm, this);
+  }
+}
+
 bool PairHardOverlap::solve_contacts(int nlocal, int nall, double accept)
 {
   double **v = atom->v;

@@ -71,6 +71,7 @@ class PairHardOverlap : public Pair {
   void allocate();
   bool already_solved();
   void report_run_counts();
+  void warm_start(int nlocal);
   bool solve_contacts(int nlocal, int nall, double accept);
   bool first_of(const char *keyword, const char *value, const char *first, const char *second);
   void separate_binder_pairs(int nlocal);

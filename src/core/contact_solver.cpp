@@ -23,6 +23,7 @@ bool ContactSolver::add(int i, int j, const double *n, double arm, double since,
   c.network = network;
   c.weight = 1.0;
   c.impulse = 0.0;
+  c.hint = 0.0;
   current_.push_back(static_cast<int>(contacts_.size()));
   contacts_.push_back(c);
   return true;
@@ -44,6 +45,7 @@ void ContactSolver::add_candidate(int i, int j, const double *n, double arm, dou
   c.network = network;
   c.weight = 1.0;
   c.impulse = 0.0;
+  c.hint = 0.0;
   c.g0 = 0.0;
   candidates_.push_back(c);
 }
@@ -67,6 +69,7 @@ int ContactSolver::activate(const double *const *v, const double *dv, double thr
   std::vector<int> &joined = spare_;    // the new entries' indices, in the order they are made
   joined.clear();
   auto collide_again = [&](Contact c, double g) {
+    c.hint = warm_ ? c.impulse : 0.0;    // a candidate's impulse is 0
     c.g0 = g;
     c.target = -c.e * g;
     c.impulse = 0.0;
@@ -103,6 +106,75 @@ int ContactSolver::activate(const double *const *v, const double *dv, double thr
   current_.insert(current_.end(), joined.begin(), joined.end());    // all above the others
   next_phase_ = solved;
   return static_cast<int>(contacts_.size() - solved);
+}
+
+int ContactSolver::warm_direction(const double *inv_mass, double *u, int nowned) const
+{
+  int flags = 0;
+  // a particle of this phase may be a ghost elsewhere: then some pair of the phase holds a
+  // ghost here too (pairs with a ghost are held on both sides), and its increments must go out
+  for (std::size_t k = phase_start_; k < contacts_.size(); ++k) {
+    const Contact &c = contacts_[k];
+    if (c.i >= nowned || c.j >= nowned) flags |= WARM_GHOSTS;
+    for (const int p : {c.i, c.j})
+      if (p < nowned)
+        for (int d = 0; d < 3; ++d) u[3 * p + d] = 0.0;
+  }
+  for (std::size_t k = phase_start_; k < contacts_.size(); ++k) {
+    const Contact &c = contacts_[k];
+    if (c.hint <= 0.0) continue;
+    flags |= WARM_ANY;
+    if (c.i < nowned)
+      for (int d = 0; d < 3; ++d) u[3 * c.i + d] += c.hint * inv_mass[c.i] * c.n[d];
+    if (c.j < nowned)
+      for (int d = 0; d < 3; ++d) u[3 * c.j + d] -= c.hint * inv_mass[c.j] * c.n[d];
+  }
+  return flags;
+}
+
+void ContactSolver::warm_terms(const double *const *v, const double *dv, const double *u, int nowned,
+                               double terms[2]) const
+{
+  // a pair with a non-owned copy is summed on both ranks (or images): half each time
+  for (std::size_t k = phase_start_; k < contacts_.size(); ++k) {
+    const Contact &c = contacts_[k];
+    if (c.hint <= 0.0) continue;
+    const double share = (c.i < nowned && c.j < nowned) ? 1.0 : 0.5;
+    const double *ui = u + 3 * c.i, *uj = u + 3 * c.j;
+    const double gu = (ui[0] - uj[0]) * c.n[0] + (ui[1] - uj[1]) * c.n[1] + (ui[2] - uj[2]) * c.n[2];
+    terms[0] += share * c.hint * (c.target - normal_velocity(c, v, dv));
+    terms[1] += share * c.hint * gu;
+  }
+}
+
+double ContactSolver::warm_scale(const double terms[2])
+{
+  return terms[1] > 0.0 && terms[0] > 0.0 ? terms[0] / terms[1] : 0.0;
+}
+
+void ContactSolver::warm_apply(double s, const double *inv_mass, double *dv, int nowned)
+{
+  if (s <= 0.0) return;
+  for (std::size_t k = phase_start_; k < contacts_.size(); ++k) {
+    Contact &c = contacts_[k];
+    if (c.hint <= 0.0) continue;
+    c.impulse = s * c.hint;
+    if (c.i < nowned)
+      for (int d = 0; d < 3; ++d) dv[3 * c.i + d] += c.impulse * inv_mass[c.i] * c.n[d];
+    if (c.j < nowned)
+      for (int d = 0; d < 3; ++d) dv[3 * c.j + d] -= c.impulse * inv_mass[c.j] * c.n[d];
+  }
+}
+
+double ContactSolver::warm_start(const double *const *v, double *dv, const double *inv_mass, int n)
+{
+  if (warm_u_.size() < 3 * static_cast<std::size_t>(n)) warm_u_.resize(3 * static_cast<std::size_t>(n));
+  if (!(warm_direction(inv_mass, warm_u_.data(), n) & WARM_ANY)) return 0.0;
+  double terms[2] = {0.0, 0.0};
+  warm_terms(v, dv, warm_u_.data(), n, terms);
+  const double s = warm_scale(terms);
+  warm_apply(s, inv_mass, dv, n);
+  return s;
 }
 
 void ContactSolver::coupling(int n, std::vector<double> &sums) const

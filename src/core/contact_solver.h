@@ -42,6 +42,7 @@ struct Contact {
   double e;           // restitution of the pair
   bool later;         // the pair collided again in a later phase (a newer entry follows)
   bool network;       // an e = 0 pair of binder-held particles (see activate())
+  double hint;        // warm start: the pair's impulse in its previous phase (see warm_start)
 };
 
 class ContactSolver {
@@ -132,6 +133,29 @@ class ContactSolver {
   // activate and displacements call it themselves; a second call does nothing).
   void apgd_end();
 
+  // Warm start of a phase. A pair that collides again in a later phase of the step tends to
+  // need an impulse like the one it took in the phase before (a network answers each push
+  // much as it answered the last), so with set_warm_start(true) activate() keeps that
+  // impulse as the pair's hint h (0 for pairs new to the step). The phase then starts from
+  // P = s h, with s >= 0 minimising the phase's quadratic 1/2 P.A P - P.(target - g) along h:
+  //   s = h.(target - g) / h.A h,
+  // so the start is never worse than zero impulses by that measure. Any start is valid:
+  // the iterations converge to the same answer (to the solver tolerance); only their count
+  // changes. On several ranks (pair style): warm_direction fills u = M^-1 J^T h for owned
+  // rows (3 per particle; rows of particles outside the phase are not touched) and returns
+  // WARM_ANY (a hint is set) | WARM_GHOSTS (a pair of the phase has a non-owned particle)
+  // for this rank; u goes to the ghosts (if any rank has WARM_GHOSTS), warm_terms adds this rank's shares of h.(target - g) and h.A h; with the
+  // sums over ranks, warm_apply sets the impulses and adds their increments to dv (owned
+  // rows; dv then goes to the ghosts). warm_start does all of it on one rank (no ghosts).
+  enum { WARM_ANY = 1, WARM_GHOSTS = 2 };
+  void set_warm_start(bool on) { warm_ = on; }
+  int warm_direction(const double *inv_mass, double *u, int nowned) const;
+  void warm_terms(const double *const *v, const double *dv, const double *u, int nowned,
+                  double terms[2]) const;
+  static double warm_scale(const double terms[2]);
+  void warm_apply(double s, const double *inv_mass, double *dv, int nowned);
+  double warm_start(const double *const *v, double *dv, const double *inv_mass, int n);
+
   // Position corrections that make each fresh collision act at its moment of contact:
   // the velocity change of pair k has acted for its time 'since', so particle i moves
   // by P_k n_k since_k / m_i (exact for a binary collision with straight-line motion).
@@ -164,7 +188,9 @@ class ContactSolver {
   };
   std::vector<Hot> hot_;
   static double hot_velocity(const Hot &h, const double *const *v, const double *dv);
+  std::vector<double> warm_u_;      // warm_start(): M^-1 J^T h
   double theta_ = 1.0;
+  bool warm_ = false;
   bool hot_current_ = false;        // between apgd_begin and apgd_end: hot_ holds the impulses
 };
 

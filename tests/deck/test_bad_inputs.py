@@ -214,6 +214,10 @@ case("pair_style separate without a binder", pair("pair_style hard/overlap separ
      "acts on particles held by a fix binder/stokes, but there is none")
 case("pair_style unknown network", pair("pair_style hard/overlap network all\npair_coeff * * 0.5"),
      "network 'all' is not 'whole' or 'layers'")
+case("pair_style warm neither yes nor no", pair("pair_style hard/overlap warm 1\npair_coeff * * 0.5"),
+     "warm '1' is not 'yes' or 'no'")
+case("pair_style warm without a value", pair("pair_style hard/overlap warm"),
+     "keyword 'warm' needs a value")
 case("pair_coeff with too few arguments", pair("pair_style hard/overlap\npair_coeff 1 1"), "expects 'I J e'")
 case("pair_coeff with too many arguments", pair("pair_style hard/overlap\npair_coeff 1 1 0.5 0.1"),
      "expects 'I J e'")

@@ -56,10 +56,12 @@ struct Outcome {
 
 // The pair style's procedure on one rank (unit diameters, current-position normals):
 // detect, solve each phase to round-off with Jacobi sweeps, activate, until nothing is
-// pushed. e_wet between binder-held disks (0), e_dry otherwise.
-Outcome resolve(Disks &s, double e_dry, bool whole)
+// pushed. e_wet between binder-held disks (0), e_dry otherwise. 'warm' starts each later
+// phase from its pairs' impulses of the phase before (ContactSolver::warm_start).
+Outcome resolve(Disks &s, double e_dry, bool whole, bool warm = false)
 {
   ContactSolver solver;
+  solver.set_warm_start(warm);
   for (int i = 0; i < s.n(); ++i)
     for (int j = i + 1; j < s.n(); ++j) {
       double d[3], rsq = 0.0, dvel[3];
@@ -94,6 +96,7 @@ Outcome resolve(Disks &s, double e_dry, bool whole)
     const bool pushed = whole && solver.network_pushed(vp.data(), dv.data(), threshold);
     if (!solver.activate(vp.data(), dv.data(), threshold, pushed)) break;
     solver.begin_phase();
+    if (warm) solver.warm_start(vp.data(), dv.data(), inv.data(), s.n());
   }
   for (int q = 0; q < 3 * s.n(); ++q) s.v[q] += dv[q];
   return out;
@@ -159,4 +162,23 @@ TEST(BinderNetwork, StruckBlockMatchesTheLayeredCascade)
     }
   EXPECT_LT(worst, 1e-6);    // measured 1.7e-9: the cascade's threshold, not a model difference
   EXPECT_LT(w.phases * 4, l.phases);    // measured 16 against 118
+}
+
+TEST(BinderNetwork, WarmStartedPhasesGiveTheSameAnswerInFewerSweeps)
+{
+  Disks cold = struck_block(), warm = struck_block();
+  const double px = warm.momentum(0), py = warm.momentum(1);
+  const Outcome c = resolve(cold, 0.5, true, false), w = resolve(warm, 0.5, true, true);
+  const double worst = [&] {
+    double d = 0.0;
+    for (int q = 0; q < 3 * warm.n(); ++q) d = std::max(d, std::fabs(warm.v[q] - cold.v[q]));
+    return d;
+  }();
+  printf("block, whole network: cold %d phases %d sweeps, warm %d phases %d sweeps, largest "
+         "velocity difference %.3e (impact speed 1)\n", c.phases, c.sweeps, w.phases, w.sweeps, worst);
+  // each phase is solved to 1e-13 of the impact speed: the answers agree to that order
+  EXPECT_LT(worst, 1e-11);
+  EXPECT_NEAR(warm.momentum(0), px, 1e-12);
+  EXPECT_NEAR(warm.momentum(1), py, 1e-12);
+  EXPECT_LT(w.sweeps, c.sweeps);
 }
