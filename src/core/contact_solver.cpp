@@ -24,7 +24,7 @@ bool ContactSolver::add(int i, int j, const double *n, double arm, double since,
   c.weight = 1.0;
   c.impulse = 0.0;
   c.hint = 0.0;
-  current_.push_back(static_cast<int>(contacts_.size()));
+  current_.push_back(watch(c, static_cast<int>(contacts_.size())));
   contacts_.push_back(c);
   return true;
 }
@@ -52,10 +52,8 @@ void ContactSolver::add_candidate(int i, int j, const double *n, double arm, dou
 
 bool ContactSolver::network_pushed(const double *const *v, const double *dv, double threshold) const
 {
-  for (const int k : current_) {
-    const Contact &c = contacts_[k];
-    if (c.network && normal_velocity(c, v, dv) < -threshold) return true;
-  }
+  for (const Watch &w : current_)
+    if (w.network && relative_normal(w.i, w.j, w.n, v, dv) < -threshold) return true;
   for (const Contact &c : candidates_)
     if (c.network && normal_velocity(c, v, dv) < -threshold) return true;
   return false;
@@ -80,30 +78,31 @@ int ContactSolver::activate(const double *const *v, const double *dv, double thr
     contacts_.push_back(c);
   };
   // a network pair joins the new phase with its whole network, or with the others pushed
-  auto joins = [&](const Contact &c, double g) { return (whole_network && c.network) || g < -threshold; };
+  auto joins = [&](bool network, double g) { return (whole_network && network) || g < -threshold; };
   // only the newest entry of a pair speaks for it: current_ lists those, ascending, so the
-  // pairs that collide again are appended in the order of their earlier entries
+  // pairs that collide again are appended in the order of their earlier entries (the scan
+  // reads the compact copies in current_; the records only of the pairs that join)
   std::size_t stay = 0;
-  for (const int k : current_) {
-    const double g = normal_velocity(contacts_[k], v, dv);
-    if (joins(contacts_[k], g)) {
-      contacts_[k].later = true;
-      collide_again(contacts_[k], g);
+  for (const Watch &w : current_) {
+    const double g = relative_normal(w.i, w.j, w.n, v, dv);
+    if (joins(w.network, g)) {
+      contacts_[w.entry].later = true;
+      collide_again(contacts_[w.entry], g);
     } else {
-      current_[stay++] = k;
+      current_[stay++] = w;
     }
   }
   current_.resize(stay);
   std::size_t keep = 0;
   for (std::size_t q = 0; q < candidates_.size(); ++q) {
     const double g = normal_velocity(candidates_[q], v, dv);
-    if (joins(candidates_[q], g))
+    if (joins(candidates_[q].network, g))
       collide_again(candidates_[q], g);
     else
       candidates_[keep++] = candidates_[q];
   }
   candidates_.resize(keep);
-  current_.insert(current_.end(), joined.begin(), joined.end());    // all above the others
+  for (const int k : joined) current_.push_back(watch(contacts_[k], k));    // all above the others
   next_phase_ = solved;
   return static_cast<int>(contacts_.size() - solved);
 }
@@ -205,19 +204,28 @@ bool ContactSolver::set_weights(const std::vector<double> &sums, const double *i
   return !coupled_.empty();
 }
 
+inline double ContactSolver::relative_normal(int i, int j, const double *n, const double *const *v,
+                                             const double *dv)
+{
+  const double *vi = v[i], *vj = v[j], *di = dv + 3 * i, *dj = dv + 3 * j;
+  return (vi[0] + di[0] - vj[0] - dj[0]) * n[0] + (vi[1] + di[1] - vj[1] - dj[1]) * n[1] +
+      (vi[2] + di[2] - vj[2] - dj[2]) * n[2];
+}
+
 inline double ContactSolver::normal_velocity(const Contact &c, const double *const *v,
                                              const double *dv) const
 {
-  const double *vi = v[c.i], *vj = v[c.j], *di = dv + 3 * c.i, *dj = dv + 3 * c.j;
-  return (vi[0] + di[0] - vj[0] - dj[0]) * c.n[0] + (vi[1] + di[1] - vj[1] - dj[1]) * c.n[1] +
-      (vi[2] + di[2] - vj[2] - dj[2]) * c.n[2];
+  return relative_normal(c.i, c.j, c.n, v, dv);
+}
+
+ContactSolver::Watch ContactSolver::watch(const Contact &c, int entry)
+{
+  return Watch{entry, c.i, c.j, c.network, {c.n[0], c.n[1], c.n[2]}};
 }
 
 inline double ContactSolver::hot_velocity(const Hot &h, const double *const *v, const double *dv)
 {
-  const double *vi = v[h.i], *vj = v[h.j], *di = dv + 3 * h.i, *dj = dv + 3 * h.j;
-  return (vi[0] + di[0] - vj[0] - dj[0]) * h.n[0] + (vi[1] + di[1] - vj[1] - dj[1]) * h.n[1] +
-      (vi[2] + di[2] - vj[2] - dj[2]) * h.n[2];
+  return relative_normal(h.i, h.j, h.n, v, dv);
 }
 
 inline double ContactSolver::violation(double impulse, double target, double g)

@@ -168,6 +168,7 @@ class ContactSolver {
   void displacements(double *dx, const double *inv_mass, int nowned);
 
  private:
+  static double relative_normal(int i, int j, const double *n, const double *const *v, const double *dv);
   double normal_velocity(const Contact &c, const double *const *v, const double *dv) const;
   static double violation(double impulse, double target, double g);
   std::vector<Contact> contacts_;
@@ -177,7 +178,13 @@ class ContactSolver {
   std::vector<int> coupled_;        // pairs sharing a particle with another pair
   std::vector<double> change_;      // impulse changes of one sweep
   std::vector<double> yimp_, xnew_;  // extrapolated and projected impulses (APGD)
-  std::vector<int> current_;        // the entries that speak for their pairs (not 'later'), ascending
+  struct Watch {                    // an entry that speaks for its pair, as activate() scans it
+    int entry, i, j;
+    bool network;
+    double n[3];
+  };
+  static Watch watch(const Contact &c, int entry);
+  std::vector<Watch> current_;      // the entries that speak for their pairs (not 'later'), ascending
   std::vector<int> spare_;          // activate(): the entries it makes
   std::vector<int> touched_;        // particles of the coupled pairs, each once (APGD)
   std::vector<char> seen_;          // apgd_begin(): marks while collecting touched_ (all 0 between)
