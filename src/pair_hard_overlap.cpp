@@ -434,16 +434,12 @@ void PairHardOverlap::report_run_counts()
   pvector[NDEEP] = me0 ? static_cast<double>(faults.deep_steps) : 0.0;
 }
 
-// One solve: coupling sums (shared with ghosts) set the relaxation; a first Jacobi sweep
-// gives isolated pairs their exact outcome; coupled pairs are then solved by accelerated
-// projected gradient until every target is met to 'accept' (a velocity) or the step's
-// budget of sweeps is spent. Increments of the extrapolated impulses (dvy) go to the ghosts
-// every iteration, those of the impulses (dv) when the residual is checked.
 // With 'warm yes': the new phase starts from its pairs' impulses of the phase before,
 // scaled to fit this phase's push (ContactSolver::warm_start); dvy is the scratch for the
-// direction's increments, which reach the ghosts only where a hinted pair has one.
+// direction's increments, which go to the ghosts only where a pair of the phase has one.
 void PairHardOverlap::warm_start(int nlocal)
 {
+  if (!solver.warm_start_on()) return;
   dvy.resize(dv.size());
   const int flags_local = solver.warm_direction(inv_mass.data(), dvy.data(), nlocal);
   int flags = 0;
@@ -464,6 +460,11 @@ void PairHardOverlap::warm_start(int nlocal)
   }
 }
 
+// One solve: coupling sums (shared with ghosts) set the relaxation; a first Jacobi sweep
+// gives isolated pairs their exact outcome; coupled pairs are then solved by accelerated
+// projected gradient until every target is met to 'accept' (a velocity) or the step's
+// budget of sweeps is spent. Increments of the extrapolated impulses (dvy) go to the ghosts
+// every iteration, those of the impulses (dv) when the residual is checked.
 bool PairHardOverlap::solve_contacts(int nlocal, int nall, double accept)
 {
   double **v = atom->v;

@@ -5,6 +5,18 @@
 
 namespace wetagg {
 
+namespace {
+// An impulse along n changes the velocity increments of the pair's owned particles (rows
+// 3 per particle): +pi n on i, -pj n on j (pi, pj: the impulse times each inverse mass).
+inline void spread(double *rows, int i, int j, const double *n, double pi, double pj, int nowned)
+{
+  if (i < nowned)
+    for (int d = 0; d < 3; ++d) rows[3 * i + d] += pi * n[d];
+  if (j < nowned)
+    for (int d = 0; d < 3; ++d) rows[3 * j + d] -= pj * n[d];
+}
+}    // namespace
+
 bool ContactSolver::add(int i, int j, const double *n, double arm, double since,
                         const double *v_rel, double mi, double mj, double e, bool network)
 {
@@ -123,10 +135,7 @@ int ContactSolver::warm_direction(const double *inv_mass, double *u, int nowned)
     const Contact &c = contacts_[k];
     if (c.hint <= 0.0) continue;
     flags |= WARM_ANY;
-    if (c.i < nowned)
-      for (int d = 0; d < 3; ++d) u[3 * c.i + d] += c.hint * inv_mass[c.i] * c.n[d];
-    if (c.j < nowned)
-      for (int d = 0; d < 3; ++d) u[3 * c.j + d] -= c.hint * inv_mass[c.j] * c.n[d];
+    spread(u, c.i, c.j, c.n, c.hint * inv_mass[c.i], c.hint * inv_mass[c.j], nowned);
   }
   return flags;
 }
@@ -158,10 +167,7 @@ void ContactSolver::warm_apply(double s, const double *inv_mass, double *dv, int
     Contact &c = contacts_[k];
     if (c.hint <= 0.0) continue;
     c.impulse = s * c.hint;
-    if (c.i < nowned)
-      for (int d = 0; d < 3; ++d) dv[3 * c.i + d] += c.impulse * inv_mass[c.i] * c.n[d];
-    if (c.j < nowned)
-      for (int d = 0; d < 3; ++d) dv[3 * c.j + d] -= c.impulse * inv_mass[c.j] * c.n[d];
+    spread(dv, c.i, c.j, c.n, c.impulse * inv_mass[c.i], c.impulse * inv_mass[c.j], nowned);
   }
 }
 
@@ -250,11 +256,7 @@ void ContactSolver::sweep(const double *const *v, double *dv, const double *inv_
   for (std::size_t q = 0; q < n; ++q) {
     if (change_[q] == 0.0) continue;
     const Contact &c = contacts_[coupled_only ? coupled_[q] : phase_start_ + q];
-    const double pi = change_[q] * inv_mass[c.i], pj = change_[q] * inv_mass[c.j];
-    if (c.i < nowned)
-      for (int d = 0; d < 3; ++d) dv[3 * c.i + d] += pi * c.n[d];
-    if (c.j < nowned)
-      for (int d = 0; d < 3; ++d) dv[3 * c.j + d] -= pj * c.n[d];
+    spread(dv, c.i, c.j, c.n, change_[q] * inv_mass[c.i], change_[q] * inv_mass[c.j], nowned);
   }
 }
 
@@ -383,11 +385,7 @@ void ContactSolver::apgd_advance(double restart_sum, double *dvx, double *dvy, i
     yimp_[q] = xnew_[q] + beta * step;
     xnew_[q] = step;    // kept for the extrapolated increments below
     if (step == 0.0) continue;
-    const double pi = step * h.inv_i, pj = step * h.inv_j;
-    if (h.i < nowned)
-      for (int d = 0; d < 3; ++d) dvx[3 * h.i + d] += pi * h.n[d];
-    if (h.j < nowned)
-      for (int d = 0; d < 3; ++d) dvx[3 * h.j + d] -= pj * h.n[d];
+    spread(dvx, h.i, h.j, h.n, step * h.inv_i, step * h.inv_j, nowned);
   }
   // dvy = dvx + beta M^-1 J^T (x_new - x_old)
   for (const int p : touched_) {
@@ -399,10 +397,7 @@ void ContactSolver::apgd_advance(double restart_sum, double *dvx, double *dvy, i
     const Hot &h = hot_[q];
     const double step = beta * xnew_[q];
     if (step == 0.0) continue;
-    if (h.i < nowned)
-      for (int d = 0; d < 3; ++d) dvy[3 * h.i + d] += step * h.inv_i * h.n[d];
-    if (h.j < nowned)
-      for (int d = 0; d < 3; ++d) dvy[3 * h.j + d] -= step * h.inv_j * h.n[d];
+    spread(dvy, h.i, h.j, h.n, step * h.inv_i, step * h.inv_j, nowned);
   }
 }
 

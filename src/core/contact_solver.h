@@ -144,11 +144,13 @@ class ContactSolver {
   // changes. On several ranks (pair style): warm_direction fills u = M^-1 J^T h for owned
   // rows (3 per particle; rows of particles outside the phase are not touched) and returns
   // WARM_ANY (a hint is set) | WARM_GHOSTS (a pair of the phase has a non-owned particle)
-  // for this rank; u goes to the ghosts (if any rank has WARM_GHOSTS), warm_terms adds this rank's shares of h.(target - g) and h.A h; with the
-  // sums over ranks, warm_apply sets the impulses and adds their increments to dv (owned
-  // rows; dv then goes to the ghosts). warm_start does all of it on one rank (no ghosts).
+  // for this rank; u goes to the ghosts (if any rank has WARM_GHOSTS); warm_terms adds
+  // this rank's shares of h.(target - g) and h.A h; with the sums over ranks, warm_apply
+  // sets the impulses and adds their increments to dv (owned rows; dv then goes to the
+  // ghosts). warm_start does all of it on one rank (no ghosts).
   enum { WARM_ANY = 1, WARM_GHOSTS = 2 };
   void set_warm_start(bool on) { warm_ = on; }
+  bool warm_start_on() const { return warm_; }
   int warm_direction(const double *inv_mass, double *u, int nowned) const;
   void warm_terms(const double *const *v, const double *dv, const double *u, int nowned,
                   double terms[2]) const;

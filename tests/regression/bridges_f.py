@@ -6,18 +6,18 @@ Runs examples/agglomerate with -var binder bridges (constant law, no rupture) fo
 seed at f = 0.02 and 0.01 and compares the seed means of E at every --every strain units
 with 3 combined standard errors of the two means (from the spread over the seeds; at least
 --floor). That comparison is the issue's criterion ("E(t) does not depend on f beyond
-noise"), and it is MISSED: E is larger at the smaller f in every comparison made so far (3
-sets of 3 seeds, both LAMMPS versions), by about 0.02 at strain 10 and 0.05-0.10 at strain
-30-40, beyond 3 standard errors at one strain or another (3.3 at strain 10 on LAMMPS 2021,
-3.2 at strain 40 on the newest, session 12). doc/validation.md ("Where the time-step
-dependence comes from") attributes it to the granular phase at the Table 2 density, whose
-temperature rises by about 5 % per halving of f with the paper's drag too (a correlation;
-not proven: a granular phase heated otherwise at f 0.02 could not be made). So the
-comparison is printed (PASS-like REPORT lines within the tolerance, MISSED beyond it) and
-not asserted. Asserted: every run reaches the strain, and every run of both f deforms,
-E > 1.05 at the last strain (the bridge model's result at the paper's Figure 6 case; the
-paper's drag gives E(100) 1.002 there), so the time-step dependence is of the deformation's
-rate, not of whether it happens.
+noise"), and it is MISSED: E is larger at the smaller f in 11 of the 12 comparisons to
+strain 40 made so far (3 sets of 3 seeds, both LAMMPS versions), by about 0.02 at strain
+10 and 0.05-0.10 at strain 30-40, beyond 3 standard errors at one strain or another (3.3
+at strain 10 on LAMMPS 2021, 3.2 at strain 40 on the newest, session 12).
+doc/validation.md ("Where the time-step dependence comes from") attributes it to the
+granular phase at the Table 2 density, whose temperature rises by about 5 % per halving of
+f with the paper's drag too (a correlation; not proven: a granular phase heated otherwise
+at f 0.02 could not be made). So the comparison is printed (PASS-like REPORT lines within
+the tolerance, MISSED beyond it) and not asserted. Asserted: every run reaches the strain,
+and every run of both f deforms, E > 1.05 at the last strain (the bridge model's result at
+the paper's Figure 6 case; the paper's drag gives E(100) 1.003 there: tools/run_main.sh),
+so the time-step dependence is of the deformation's rate, not of whether it happens.
 
   python3 tests/regression/bridges_f.py [--seeds 20011 31337 777] [--strain 40] [--every 10]
 """
@@ -74,7 +74,7 @@ def main():
               + ", ".join(f"{r:.2f}" for r in rots))
     final = {f: [at(res[(f, s)], a.strain)[E] for s in a.seeds] for f in (0.02, 0.01)}
     c.check(all(e > 1.05 for v in final.values() for e in v),
-            f"every run deforms: E({a.strain:g}) = {final} (all must exceed 1.05; the paper's drag: 1.002)")
+            f"every run deforms: E({a.strain:g}) = {final} (all must exceed 1.05; the paper's drag: 1.003)")
     last = {f: [at(res[(f, s)], a.strain)[T] for s in a.seeds] for f in (0.02, 0.01)}
     c.check(all(abs(x - a.strain) < 1.5 for v in last.values() for x in v),
             f"every run reached strain {a.strain:g} (last samples at {last})")

@@ -2,6 +2,7 @@
 // phase (ContactSolver::activate with whole_network) against the layer-by-layer cascade
 // of e = 0 collisions it stands for.
 #include "core/contact_solver.h"
+#include "overlapping_pairs.h"
 
 #include <gtest/gtest.h>
 
@@ -62,21 +63,7 @@ Outcome resolve(Disks &s, double e_dry, bool whole, bool warm = false)
 {
   ContactSolver solver;
   solver.set_warm_start(warm);
-  for (int i = 0; i < s.n(); ++i)
-    for (int j = i + 1; j < s.n(); ++j) {
-      double d[3], rsq = 0.0, dvel[3];
-      for (int k = 0; k < 3; ++k) {
-        d[k] = s.x[3 * i + k] - s.x[3 * j + k];
-        dvel[k] = s.v[3 * i + k] - s.v[3 * j + k];
-        rsq += d[k] * d[k];
-      }
-      if (rsq >= 1.0) continue;
-      const double r = std::sqrt(rsq), nrm[3] = {d[0] / r, d[1] / r, d[2] / r};
-      const bool network = whole && s.wet[i] && s.wet[j];
-      const double e = s.wet[i] && s.wet[j] ? 0.0 : e_dry;
-      if (!solver.add(i, j, nrm, r, 0.0, dvel, s.m[i], s.m[j], e, network))
-        solver.add_candidate(i, j, nrm, r, s.m[i], s.m[j], e, network);
-    }
+  add_overlapping_pairs(solver, s.n(), s.x.data(), s.v.data(), s.m, s.wet, 1.0, e_dry, whole);
   std::vector<double> sums, dv(3 * s.n(), 0.0), inv(s.n());
   for (int i = 0; i < s.n(); ++i) inv[i] = 1.0 / s.m[i];
   std::vector<const double *> vp(s.n());

@@ -4,6 +4,7 @@
 // a 373-disk agglomerate (binder-held, e = 0 between its disks) and the granular disks
 // around it, solved after one drift as the pair style solves a step on one rank.
 #include "core/contact_solver.h"
+#include "overlapping_pairs.h"
 
 #include <gtest/gtest.h>
 
@@ -66,21 +67,7 @@ Result resolve(const State &s, double tol, bool warm)
   for (int q = 0; q < 3 * s.n(); ++q) x[q] += s.v[q] * s.dt;
   ContactSolver solver;
   solver.set_warm_start(warm);
-  for (int i = 0; i < s.n(); ++i)
-    for (int j = i + 1; j < s.n(); ++j) {
-      double d[3], rsq = 0.0, dvel[3];
-      for (int k = 0; k < 3; ++k) {
-        d[k] = x[3 * i + k] - x[3 * j + k];
-        dvel[k] = s.v[3 * i + k] - s.v[3 * j + k];
-        rsq += d[k] * d[k];
-      }
-      if (rsq >= s.dp * s.dp) continue;
-      const double r = std::sqrt(rsq), nrm[3] = {d[0] / r, d[1] / r, d[2] / r};
-      const bool network = s.wet[i] && s.wet[j];
-      const double e = network ? 0.0 : 0.5;
-      if (!solver.add(i, j, nrm, r, 0.0, dvel, s.m[i], s.m[j], e, network))
-        solver.add_candidate(i, j, nrm, r, s.m[i], s.m[j], e, network);
-    }
+  add_overlapping_pairs(solver, s.n(), x.data(), s.v.data(), s.m, s.wet, s.dp, 0.5, true);
   const int n = s.n();
   std::vector<double> sums, dv(3 * n, 0.0), dvy(3 * n, 0.0), inv(n);
   for (int i = 0; i < n; ++i) inv[i] = 1.0 / s.m[i];
