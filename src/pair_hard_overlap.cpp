@@ -41,7 +41,7 @@ PairHardOverlap::PairHardOverlap(LAMMPS *lmp) :
     sweeps_done(0), unconverged_steps(0), cascades(0), last_solve_step(-1), activation(1e-9), separation(0.0),
     whole_network(true), max_overlap(0.5), faults(lmp)
 {
-  comm_forward = 3;
+  comm_forward = wetagg::ContactSolver::COUPLING_SUMS;    // the most per atom: coupling sums (increments: 3)
   solver.set_warm_start(true);
   single_enable = 0;
   restartinfo = 1;
@@ -469,8 +469,15 @@ bool PairHardOverlap::solve_contacts(int nlocal, int nall, double accept)
 {
   double **v = atom->v;
   solver.coupling(nall, counts);
-  comm_mode = COMM_COUNTS;
-  wetagg::compat::forward_comm(comm, this);
+  // a ghost's sums come from its owner; where no pair of the phase has a ghost on any rank
+  // (an agglomerate's network inside one domain), nobody reads them
+  const int phase_ghosts_local = solver.phase_ghosts(nlocal) ? 1 : 0;
+  int phase_ghosts = 0;
+  MPI_Allreduce(&phase_ghosts_local, &phase_ghosts, 1, MPI_INT, MPI_MAX, world);
+  if (phase_ghosts) {
+    comm_mode = COMM_COUNTS;
+    wetagg::compat::forward_comm(comm, this);
+  }
   const int multi_local = solver.set_weights(counts, inv_mass.data()) ? 1 : 0;
   int multi = 0;
   MPI_Allreduce(&multi_local, &multi, 1, MPI_INT, MPI_MAX, world);
@@ -545,7 +552,8 @@ int PairHardOverlap::pack_forward_comm(int n, int *list, double *buf, int /*pbc_
   for (int ii = 0; ii < n; ++ii) {
     const int j = list[ii];
     if (comm_mode == COMM_COUNTS) {
-      buf[m++] = counts[j];
+      for (int t = 0; t < wetagg::ContactSolver::COUPLING_SUMS; ++t)
+        buf[m++] = counts[wetagg::ContactSolver::COUPLING_SUMS * j + t];
     } else {
       const double *src = comm_mode == COMM_EXTRAPOLATED ? dvy.data() : dv.data();
       buf[m++] = src[3 * j];
@@ -561,7 +569,8 @@ void PairHardOverlap::unpack_forward_comm(int n, int first, double *buf)
   int m = 0;
   for (int i = first; i < first + n; ++i) {
     if (comm_mode == COMM_COUNTS) {
-      counts[i] = buf[m++];
+      for (int t = 0; t < wetagg::ContactSolver::COUPLING_SUMS; ++t)
+        counts[wetagg::ContactSolver::COUPLING_SUMS * i + t] = buf[m++];
     } else {
       double *dst = comm_mode == COMM_EXTRAPOLATED ? dvy.data() : dv.data();
       dst[3 * i] = buf[m++];

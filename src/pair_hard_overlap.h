@@ -63,7 +63,7 @@ class PairHardOverlap : public Pair {
   wetagg::ContactSolver solver;
   std::vector<double> dv;           // velocity increments in a step, 3 per owned+ghost atom
   std::vector<double> dvy;          // increments of the extrapolated impulses (solver)
-  std::vector<double> counts;       // coupling sums per owned+ghost atom in a step
+  std::vector<double> counts;       // coupling sums (ContactSolver::COUPLING_SUMS) per owned+ghost atom
   std::vector<double> inv_mass;
   std::vector<double> dx;           // position corrections of owned atoms (rule contact)
   wetagg::OverlapStats last_step;

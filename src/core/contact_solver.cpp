@@ -184,14 +184,37 @@ double ContactSolver::warm_start(const double *const *v, double *dv, const doubl
 
 void ContactSolver::coupling(int n, std::vector<double> &sums) const
 {
-  sums.assign(n, 0.0);
+  // only the rows of the phase's particles are written (and read by set_weights): clearing
+  // all n rows of 7 numbers in each of a step's ~80 phases cost more than the sums
+  const std::size_t rows = COUPLING_SUMS * static_cast<std::size_t>(n);
+  if (sums.size() < rows) sums.resize(rows, 0.0);
+  for (std::size_t k = phase_start_; k < contacts_.size(); ++k)
+    for (const int p : {contacts_[k].i, contacts_[k].j})
+      if (p < n) std::fill_n(&sums[COUPLING_SUMS * static_cast<std::size_t>(p)], COUPLING_SUMS, 0.0);
   for (std::size_t k = phase_start_; k < contacts_.size(); ++k) {
     const Contact &c = contacts_[k];
-    const double root = std::sqrt(c.mu);
-    if (c.i < n) sums[c.i] += root;
-    if (c.j < n) sums[c.j] += root;
+    const double a = std::sqrt(c.mu);
+    const double *u = c.n;
+    const double terms[COUPLING_SUMS] = {a, a * u[0] * u[0], a * u[1] * u[1], a * u[2] * u[2],
+                                         a * u[0] * u[1], a * u[0] * u[2], a * u[1] * u[2]};
+    for (const int p : {c.i, c.j})
+      if (p < n)
+        for (int t = 0; t < COUPLING_SUMS; ++t) sums[COUPLING_SUMS * p + t] += terms[t];
   }
 }
+
+namespace {
+// Bound on the sum over the other pairs l of a particle of sqrt(mu_l) |n.n_l| (its sums s
+// from coupling(), without pair k's own share a): sqrt of (sum a_l)(sum a_l (n.n_l)^2).
+double cosine_coupling(const double *s, const double *n, double a)
+{
+  const double others = s[0] - a;
+  const double along = s[1] * n[0] * n[0] + s[2] * n[1] * n[1] + s[3] * n[2] * n[2] +
+      2.0 * (s[4] * n[0] * n[1] + s[5] * n[0] * n[2] + s[6] * n[1] * n[2]) - a;
+  if (others <= 0.0 || along <= 0.0) return 0.0;
+  return std::min(others, std::sqrt(others * along));
+}
+}    // namespace
 
 bool ContactSolver::set_weights(const std::vector<double> &sums, const double *inv_mass)
 {
@@ -202,10 +225,13 @@ bool ContactSolver::set_weights(const std::vector<double> &sums, const double *i
   for (std::size_t k = phase_start_; k < contacts_.size(); ++k) {
     Contact &c = contacts_[k];
     const double root = std::sqrt(c.mu);
-    const double others_i = std::max(0.0, sums[c.i] - root), others_j = std::max(0.0, sums[c.j] - root);
-    const double bound = 1.0 + root * (others_i * inv_mass[c.i] + others_j * inv_mass[c.j]);
+    const double *si = &sums[COUPLING_SUMS * static_cast<std::size_t>(c.i)];
+    const double *sj = &sums[COUPLING_SUMS * static_cast<std::size_t>(c.j)];
+    const double bound = 1.0 +
+        root * (cosine_coupling(si, c.n, root) * inv_mass[c.i] + cosine_coupling(sj, c.n, root) * inv_mass[c.j]);
     c.weight = 1.0 / bound;
-    if (others_i > 1e-12 * root || others_j > 1e-12 * root) coupled_.push_back(static_cast<int>(k));
+    // coupled: sharing a particle with another pair, whatever the angle
+    if (si[0] - root > 1e-12 * root || sj[0] - root > 1e-12 * root) coupled_.push_back(static_cast<int>(k));
   }
   return !coupled_.empty();
 }
@@ -258,6 +284,13 @@ void ContactSolver::sweep(const double *const *v, double *dv, const double *inv_
     const Contact &c = contacts_[coupled_only ? coupled_[q] : phase_start_ + q];
     spread(dv, c.i, c.j, c.n, change_[q] * inv_mass[c.i], change_[q] * inv_mass[c.j], nowned);
   }
+}
+
+bool ContactSolver::phase_ghosts(int nowned) const
+{
+  for (std::size_t k = phase_start_; k < contacts_.size(); ++k)
+    if (contacts_[k].i >= nowned || contacts_[k].j >= nowned) return true;
+  return false;
 }
 
 bool ContactSolver::coupled_ghosts(int nowned) const

@@ -10,9 +10,15 @@
 
        P_k <- max(0, P_k + w_k mu_k (target_k - g_k')),
 
-   with w_k the inverse of a Gershgorin bound of row k of the scaled Delassus operator,
-   1/w_k = 1 + sqrt(mu_k) [(S_i - sqrt(mu_k))/m_i + (S_j - sqrt(mu_k))/m_j], S_i the sum
-   of sqrt(mu_l) over the pairs l of particle i. For an isolated pair w = 1 and one
+   with w_k the inverse of a bound of row k of the Delassus operator scaled by sqrt(mu)
+   (diagonal dominance, so diag(1/(w mu)) - A stays positive semi-definite):
+   1/w_k = 1 + sqrt(mu_k) [C_ik/m_i + C_jk/m_j], where C_ik bounds the sum over the other
+   pairs l of particle i of sqrt(mu_l) |n_k.n_l| (the coupling of two pairs is the cosine
+   of their normals). By Cauchy-Schwarz C_ik = sqrt((S_i - a_k)(n_k.T_i n_k - a_k)), with
+   a = sqrt(mu), S_i = sum of a_l and T_i = sum of a_l n_l n_l^T over the pairs l of i: two
+   per-particle sums that a rank can receive for its ghosts. A square lattice, whose
+   perpendicular contacts do not couple, gets weights 1.46 times those of the cosine-blind
+   bound 1 + sqrt(mu_k) [(S_i - a_k)/m_i + (S_j - a_k)/m_j]. For an isolated pair w = 1 and one
    sweep gives the exact binary outcome. At convergence the kinetic energy changes by
    sum_k P_k (g_k + g_k')/2 = -sum_k P_k (1 - e_k) |g_k| / 2: exactly conserved at e = 1,
    never created otherwise. Each sweep uses only the velocities at its start, so the
@@ -92,7 +98,10 @@ class ContactSolver {
     return contacts_;
   }
 
-  // Per particle (below 'n') the sum S_i of sqrt(mu) over its contacts seen here.
+  // Per particle (below 'n') the sums over its contacts seen here of sqrt(mu) (S_i) and of
+  // sqrt(mu) n n^T (T_i: xx, yy, zz, xy, xz, yz), COUPLING_SUMS numbers per particle. Only
+  // the rows of particles in the phase's pairs are set; the others keep what they held.
+  static constexpr int COUPLING_SUMS = 7;
   void coupling(int n, std::vector<double> &sums) const;
   // Relaxation weights from those sums of both particles of each pair; inv_mass per
   // particle. Returns whether any particle sits in more than one contact.
@@ -114,6 +123,9 @@ class ContactSolver {
   // Whether a coupled pair of the phase (after set_weights) has a particle at or above nowned
   // (a ghost or periodic image): only then do its iterations need the increments exchanged.
   bool coupled_ghosts(int nowned) const;
+  // Whether any pair of the phase has a particle at or above nowned (before set_weights):
+  // only then does a rank need its ghosts' coupling sums from their owners.
+  bool phase_ghosts(int nowned) const;
   // The coupled pair that misses its target most (an index into contacts(), -1 if none),
   // with its miss in 'violation': which atoms to name when a solve does not converge.
   int worst_contact(const double *const *v, const double *dv, double &violation) const;

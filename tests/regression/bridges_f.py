@@ -10,10 +10,11 @@ noise"), and it is MISSED: E is larger at the smaller f in 11 of the 12 comparis
 strain 40 made so far (3 sets of 3 seeds, both LAMMPS versions), by about 0.02 at strain
 10 and 0.05-0.10 at strain 30-40, beyond 3 standard errors at one strain or another (3.3
 at strain 10 on LAMMPS 2021, 3.2 at strain 40 on the newest, session 12).
-doc/validation.md ("Where the time-step dependence comes from") attributes it to the
-granular phase at the Table 2 density, whose temperature rises by about 5 % per halving of
-f with the paper's drag too (a correlation; not proven: a granular phase heated otherwise
-at f 0.02 could not be made). So the comparison is printed (PASS-like REPORT lines within
+doc/validation.md ("Where the time-step dependence comes from"): a first-order time-step
+error that converges (session 13: E(5) 1.085, 1.092, 1.103, 1.109 at f 0.02, 0.01, 0.005,
+0.0025, linear in f below 0.01 towards about 1.114), not the granular phase's own
+f-dependence (the same difference at a granular solid fraction of 0.5, where the granular
+phase alone has none, and with equal temperatures). So the comparison is printed (PASS-like REPORT lines within
 the tolerance, MISSED beyond it) and not asserted. Asserted: every run reaches the strain,
 and every run of both f deforms, E > 1.05 at the last strain (the bridge model's result at
 the paper's Figure 6 case; the paper's drag gives E(100) 1.003 there: tools/run_main.sh),

@@ -1,5 +1,8 @@
-"""examples/agglomerate/breakage.py on a tiny grid (St_def 0.2 and 2, d_a 0.10, 2 seeds, 2
-strain units, rupture gap 0.001 d so that some agglomerates break within the run): every
+"""examples/agglomerate/breakage.py on a tiny grid (St_def 0.2 and 2, d_a 0.10, 2 seeds, 4
+strain units, rupture gap 0.001 d so that some agglomerates break within the run: at St_def
+2 both runs end at m_a/m_a0 0.54-0.76 on session 13's code; after 2 strain units, the
+length used before, both ended at 0.907, just above the experiments' 0.9, so the broken
+path went unexercised when the trajectory moved within the solver tolerance): every
 case runs with the bridge model and the rupture gap asked for (the lubrication law's cases
 and those of another deck variable, --var, are named apart); the Table 3 and Table 4
 cells (number unbroken, E and m_a/m_a0 over the unbroken) agree with what the test reads
@@ -28,7 +31,8 @@ from wetagg_testlib import Checks, require_environment  # noqa: E402
 require_environment()
 c = Checks()
 SCRIPT = os.path.join(SOURCE, "examples", "agglomerate", "breakage.py")
-GRID = ["--St", "0.2", "2", "--table3-St", "2", "--seeds", "20011", "31337", "--strain", "2", "--da", "0.10",
+STRAIN = 4
+GRID = ["--St", "0.2", "2", "--table3-St", "2", "--seeds", "20011", "31337", "--strain", str(STRAIN), "--da", "0.10",
         "--rupture", "0.001", "--jobs", "1"]
 CASES = {st: [f"St{st}_da0.1_seed{seed}_bridges_rupture0.001" for seed in (20011, 31337)] for st in ("0.2", "2")}
 
@@ -84,7 +88,7 @@ c.check(os.path.getsize(os.path.join(out, "breakage.png")) > 1000, "breakage.png
 # Table 4 rows: St_def, E, m_a/m_a0, unbroken
 broken_any = False
 for st, names in CASES.items():
-    states = [state(fragments(out, n), 2.0) for n in names]
+    states = [state(fragments(out, n), float(STRAIN)) for n in names]
     n_unbroken, e, m = expected_cells(states)
     broken_any |= n_unbroken < len(states)
     row = re.search(rf"^\| {re.escape(st)} \| ([^|]+) \| ([^|]+) \| (\d+) of 2 \|", table.split("Table 4")[1], re.M)
@@ -101,7 +105,7 @@ for st, names in CASES.items():
                 f"Table 4, St_def {st}: no unbroken run, dashes")
 c.check(broken_any, "the tiny rupture gap broke at least one agglomerate (so the broken path is exercised)")
 
-# Table 3 rows (St_def 2) every 0.2 strain units
+# Table 3 rows (St_def 2) every tenth of the run
 rows3 = re.findall(r"^\| ([0-9.]+) \| [^|]+ \| [^|]+ \| (\d+) of 2 \|", table.split("Table 3")[1].split("Table 4")[0], re.M)
 want = [expected_cells([state(fragments(out, n), float(t)) for n in CASES["2"]])[0] for t, _ in rows3]
 c.check(len(rows3) == 10 and [int(u) for _, u in rows3] == want,
