@@ -338,8 +338,12 @@ void PairHardOverlap::compute(int eflag, int vflag)
   MPI_Allreduce(&fastest_local, &fastest, 1, MPI_DOUBLE, MPI_MAX, world);
   sweeps_done = 0;
   bool converged = true;
+  // flags of the phase about to be solved, or'ed over ranks (ContactSolver::phase_flags)
+  const int first_flags = solver.phase_flags(nlocal);
+  int flags = 0;
+  MPI_Allreduce(&first_flags, &flags, 1, MPI_INT, MPI_BOR, world);
   while (true) {
-    converged = solve_contacts(nlocal, nall, tolerance * fastest);
+    converged = solve_contacts(nlocal, nall, tolerance * fastest, flags & wetagg::ContactSolver::PHASE_GHOSTS);
     // nothing collided, nothing was pushed; and a pair counts as pushed into approach only
     // beyond what the solver tolerance leaves
     if (sweeps_done >= max_sweeps || fastest <= 0.0) break;
@@ -351,12 +355,13 @@ void PairHardOverlap::compute(int eflag, int vflag)
       const int pushed_local = solver.network_pushed(v, dv.data(), threshold) ? 1 : 0;
       MPI_Allreduce(&pushed_local, &pushed, 1, MPI_INT, MPI_MAX, world);
     }
+    // one reduction: whether any rank added a pair, and the new phase's flags
     const int added_local = solver.activate(v, dv.data(), threshold, pushed != 0);
-    int added = 0;
-    MPI_Allreduce(&added_local, &added, 1, MPI_INT, MPI_SUM, world);
-    if (!added) break;
+    const int next_local = (added_local > 0 ? PHASE_ADDED : 0) | solver.phase_flags(nlocal);
+    MPI_Allreduce(&next_local, &flags, 1, MPI_INT, MPI_BOR, world);
+    if (!(flags & PHASE_ADDED)) break;
     solver.begin_phase();
-    warm_start(nlocal);
+    warm_start(nlocal, flags);
     ++cascades;
   }
   if (!converged) {
@@ -437,15 +442,13 @@ void PairHardOverlap::report_run_counts()
 // With 'warm yes': the new phase starts from its pairs' impulses of the phase before,
 // scaled to fit this phase's push (ContactSolver::warm_start); dvy is the scratch for the
 // direction's increments, which go to the ghosts only where a pair of the phase has one.
-void PairHardOverlap::warm_start(int nlocal)
+// flags: the phase's flags or'ed over ranks (ContactSolver::phase_flags).
+void PairHardOverlap::warm_start(int nlocal, int flags)
 {
-  if (!solver.warm_start_on()) return;
+  if (!solver.warm_start_on() || !(flags & wetagg::ContactSolver::WARM_ANY)) return;
   dvy.resize(dv.size());
-  const int flags_local = solver.warm_direction(inv_mass.data(), dvy.data(), nlocal);
-  int flags = 0;
-  MPI_Allreduce(&flags_local, &flags, 1, MPI_INT, MPI_BOR, world);
-  if (!(flags & wetagg::ContactSolver::WARM_ANY)) return;
-  const bool ghosts = flags & wetagg::ContactSolver::WARM_GHOSTS;
+  solver.warm_direction(inv_mass.data(), dvy.data(), nlocal);
+  const bool ghosts = flags & wetagg::ContactSolver::PHASE_GHOSTS;
   if (ghosts) {
     comm_mode = COMM_EXTRAPOLATED;
     wetagg::compat::forward_comm(comm, this);
@@ -465,32 +468,30 @@ void PairHardOverlap::warm_start(int nlocal)
 // projected gradient until every target is met to 'accept' (a velocity) or the step's
 // budget of sweeps is spent. Increments of the extrapolated impulses (dvy) go to the ghosts
 // every iteration, those of the impulses (dv) when the residual is checked.
-bool PairHardOverlap::solve_contacts(int nlocal, int nall, double accept)
+bool PairHardOverlap::solve_contacts(int nlocal, int nall, double accept, bool phase_ghosts)
 {
   double **v = atom->v;
   solver.coupling(nall, counts);
   // a ghost's sums come from its owner; where no pair of the phase has a ghost on any rank
   // (an agglomerate's network inside one domain), nobody reads them
-  const int phase_ghosts_local = solver.phase_ghosts(nlocal) ? 1 : 0;
-  int phase_ghosts = 0;
-  MPI_Allreduce(&phase_ghosts_local, &phase_ghosts, 1, MPI_INT, MPI_MAX, world);
   if (phase_ghosts) {
     comm_mode = COMM_COUNTS;
     wetagg::compat::forward_comm(comm, this);
   }
-  const int multi_local = solver.set_weights(counts, inv_mass.data()) ? 1 : 0;
-  int multi = 0;
-  MPI_Allreduce(&multi_local, &multi, 1, MPI_INT, MPI_MAX, world);
+  // one reduction: whether any pair is coupled to another (else the sweep below is exact),
+  // and whether a coupled pair has a ghost on some rank: the iterations read the
+  // increments of the coupled pairs' particles only, so where none is a ghost (an
+  // agglomerate inside one rank's domain, away from periodic images) the exchanges between
+  // iterations carry nothing anyone reads
+  const int coupled_local[2] = {solver.set_weights(counts, inv_mass.data()) ? 1 : 0,
+                                solver.coupled_ghosts(nlocal) ? 1 : 0};
+  int coupled[2] = {0, 0};
+  MPI_Allreduce(coupled_local, coupled, 2, MPI_INT, MPI_MAX, world);
+  const int multi = coupled[0], ghosts = coupled[1];
   solver.sweep(v, dv.data(), inv_mass.data(), nlocal);
   ++sweeps_done;
   if (!multi) return true;
 
-  // the iterations read the increments of the coupled pairs' particles only: where no rank
-  // has a ghost among them (an agglomerate inside one rank's domain, away from periodic
-  // images), the exchanges between iterations carry nothing anyone reads
-  const int ghosts_local = solver.coupled_ghosts(nlocal) ? 1 : 0;
-  int ghosts = 0;
-  MPI_Allreduce(&ghosts_local, &ghosts, 1, MPI_INT, MPI_MAX, world);
   auto exchange = [&](decltype(comm_mode) mode) {
     if (!ghosts) return;
     comm_mode = mode;

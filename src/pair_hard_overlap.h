@@ -71,8 +71,12 @@ class PairHardOverlap : public Pair {
   void allocate();
   bool already_solved();
   void report_run_counts();
-  void warm_start(int nlocal);
-  bool solve_contacts(int nlocal, int nall, double accept);
+  // or'ed with ContactSolver::phase_flags() in the phase loop's one reduction
+  static constexpr int PHASE_ADDED = 4;
+  static_assert((PHASE_ADDED & (wetagg::ContactSolver::WARM_ANY | wetagg::ContactSolver::PHASE_GHOSTS)) == 0,
+                "the phase loop's flags share one int");
+  void warm_start(int nlocal, int flags);
+  bool solve_contacts(int nlocal, int nall, double accept, bool phase_ghosts);
   bool first_of(const char *keyword, const char *value, const char *first, const char *second);
   void separate_binder_pairs(int nlocal);
   void set_coeff(int ilo, int ihi, int jlo, int jhi, double e);

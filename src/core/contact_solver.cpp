@@ -126,7 +126,7 @@ int ContactSolver::warm_direction(const double *inv_mass, double *u, int nowned)
   // ghost here too (pairs with a ghost are held on both sides), and its increments must go out
   for (std::size_t k = phase_start_; k < contacts_.size(); ++k) {
     const Contact &c = contacts_[k];
-    if (c.i >= nowned || c.j >= nowned) flags |= WARM_GHOSTS;
+    if (c.i >= nowned || c.j >= nowned) flags |= PHASE_GHOSTS;
     for (const int p : {c.i, c.j})
       if (p < nowned)
         for (int d = 0; d < 3; ++d) u[3 * p + d] = 0.0;
@@ -286,11 +286,15 @@ void ContactSolver::sweep(const double *const *v, double *dv, const double *inv_
   }
 }
 
-bool ContactSolver::phase_ghosts(int nowned) const
+int ContactSolver::phase_flags(int nowned) const
 {
-  for (std::size_t k = phase_start_; k < contacts_.size(); ++k)
-    if (contacts_[k].i >= nowned || contacts_[k].j >= nowned) return true;
-  return false;
+  int flags = 0;
+  for (std::size_t k = next_phase_; k < contacts_.size(); ++k) {
+    const Contact &c = contacts_[k];
+    if (c.i >= nowned || c.j >= nowned) flags |= PHASE_GHOSTS;
+    if (warm_ && c.hint > 0.0) flags |= WARM_ANY;
+  }
+  return flags;
 }
 
 bool ContactSolver::coupled_ghosts(int nowned) const

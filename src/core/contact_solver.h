@@ -123,9 +123,12 @@ class ContactSolver {
   // Whether a coupled pair of the phase (after set_weights) has a particle at or above nowned
   // (a ghost or periodic image): only then do its iterations need the increments exchanged.
   bool coupled_ghosts(int nowned) const;
-  // Whether any pair of the phase has a particle at or above nowned (before set_weights):
-  // only then does a rank need its ghosts' coupling sums from their owners.
-  bool phase_ghosts(int nowned) const;
+  // Flags of the phase that activate() has just prepared (or the first phase, or the current
+  // one: the same entries until the next activate): PHASE_GHOSTS if a pair has a particle at
+  // or above nowned (only then does any rank need its ghosts' coupling sums, or the warm
+  // start's increments, from their owners), WARM_ANY if the warm start is on and a pair has
+  // a hint. One reduction (bitwise or) over ranks serves both.
+  int phase_flags(int nowned) const;
   // The coupled pair that misses its target most (an index into contacts(), -1 if none),
   // with its miss in 'violation': which atoms to name when a solve does not converge.
   int worst_contact(const double *const *v, const double *dv, double &violation) const;
@@ -155,12 +158,12 @@ class ContactSolver {
   // the iterations converge to the same answer (to the solver tolerance); only their count
   // changes. On several ranks (pair style): warm_direction fills u = M^-1 J^T h for owned
   // rows (3 per particle; rows of particles outside the phase are not touched) and returns
-  // WARM_ANY (a hint is set) | WARM_GHOSTS (a pair of the phase has a non-owned particle)
-  // for this rank; u goes to the ghosts (if any rank has WARM_GHOSTS); warm_terms adds
+  // WARM_ANY (a hint is set) | PHASE_GHOSTS (a pair of the phase has a non-owned particle)
+  // for this rank, as phase_flags(); u goes to the ghosts (if any rank has PHASE_GHOSTS); warm_terms adds
   // this rank's shares of h.(target - g) and h.A h; with the sums over ranks, warm_apply
   // sets the impulses and adds their increments to dv (owned rows; dv then goes to the
   // ghosts). warm_start does all of it on one rank (no ghosts).
-  enum { WARM_ANY = 1, WARM_GHOSTS = 2 };
+  enum { WARM_ANY = 1, PHASE_GHOSTS = 2 };
   void set_warm_start(bool on) { warm_ = on; }
   bool warm_start_on() const { return warm_; }
   int warm_direction(const double *inv_mass, double *u, int nowned) const;
