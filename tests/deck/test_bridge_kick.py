@@ -1,0 +1,95 @@
+"""The time-step dependence of a bridged agglomerate's response to one kick
+(examples/agglomerate/in.kick: a 317-disk square lattice, one surface disk kicked, no
+granular phase, no shear), at dt/tau = 36, 18, 9 and 4.5 against the smallest.
+
+The measure is the deformation field after the motion has relaxed: the displacements from
+the lattice less their mean and their best-fitting rigid rotation, compared between two
+time steps as ||u_dt - u_ref|| / ||u_ref||.
+
+1. Lattice neighbours 0.005 d apart, bridged across the gap, kick 0.0002 d/tau: no pair
+   comes into contact, so only the bridges act, and their backward-Euler step with the
+   end-of-step velocity gives a linear network the exact displacement for any dt/tau
+   (DESIGN.md; doc/fix_binder_bridges.rst). Asserted: within 2 % at every dt/tau (session
+   13: 0.6 % at 36, 0.1 % at 18 and 9; what remains is the geometry's change over a step).
+2. Touching lattice (the Table 2 agglomerate's), the same kick: the kicked disk presses on
+   its neighbours and the e = 0 collisions between bridged disks act at the ends of steps.
+   The response then depends on dt at first order (session 13: 25 %, 15 % and 7 % at 36,
+   18 and 9; the same at a 10 times larger kick, so it is not the geometry's change).
+   Asserted: the difference shrinks with every halving of dt (the scheme converges);
+   reported: its size, also with the bridges' tangential part off, with contacts yes and
+   with separate 1. doc/validation.md ("Where the time-step dependence comes from") uses
+   these numbers.
+
+  python3 tests/deck/test_bridge_kick.py
+"""
+import math
+import os
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+from wetagg_testlib import SOURCE, Checks, run_ok  # noqa: E402
+
+DECK = open(os.path.join(SOURCE, "examples", "agglomerate", "in.kick")).read()
+STEPS = (36, 18, 9, 4.5)
+c = Checks()
+
+
+def positions(extra, dt):
+    variables = {"dt": dt, "out": "final"}
+    variables.update(extra)
+    out, wd = run_ok(DECK, variables=variables)
+    c.check("KICK atoms 317 kicked 1 bridges 592" in out, f"{extra} dt {dt}: 317 disks, 1 kicked, 592 bridges")
+    rows = {}
+    with open(os.path.join(wd, "final.txt")) as fh:
+        lines = fh.read().split("\n")
+    start = lines.index("ITEM: ATOMS id x y") + 1
+    for line in lines[start:]:
+        if line.strip():
+            i, x, y = line.split()
+            rows[int(i)] = (float(x), float(y))
+    return rows
+
+
+def deformation(rows, spacing):
+    """Displacements from the lattice, less their mean and the best-fitting rotation."""
+    ids = sorted(rows)
+    x0 = {i: (round(rows[i][0] / spacing) * spacing, round(rows[i][1] / spacing) * spacing) for i in ids}
+    u = {i: (rows[i][0] - x0[i][0], rows[i][1] - x0[i][1]) for i in ids}
+    n = len(ids)
+    mx, my = sum(u[i][0] for i in ids) / n, sum(u[i][1] for i in ids) / n
+    cx, cy = sum(x0[i][0] for i in ids) / n, sum(x0[i][1] for i in ids) / n
+    u = {i: (u[i][0] - mx, u[i][1] - my) for i in ids}
+    r = {i: (x0[i][0] - cx, x0[i][1] - cy) for i in ids}
+    theta = sum(r[i][0] * u[i][1] - r[i][1] * u[i][0] for i in ids) / sum(r[i][0] ** 2 + r[i][1] ** 2 for i in ids)
+    return {i: (u[i][0] + theta * r[i][1], u[i][1] - theta * r[i][0]) for i in ids}
+
+
+def differences(extra, spacing=1.0):
+    fields = {dt: deformation(positions(extra, dt), spacing) for dt in STEPS}
+    ref = fields[STEPS[-1]]
+    norm = math.sqrt(sum(a * a + b * b for a, b in ref.values()))
+    out = {}
+    for dt in STEPS[:-1]:
+        diff = math.sqrt(sum((fields[dt][i][0] - ref[i][0]) ** 2 + (fields[dt][i][1] - ref[i][1]) ** 2 for i in ref))
+        out[dt] = diff / norm
+    return out, norm
+
+
+gapped, size = differences({"gap": 0.005}, spacing=1.005)
+print(f"REPORT: gapped lattice (bridges only), deformation rms {size / math.sqrt(317):.3e} d: "
+      + ", ".join(f"dt/tau {dt}: {d:.4f}" for dt, d in gapped.items()))
+c.check(all(d < 0.02 for d in gapped.values()),
+        "bridges alone: the deformation after a kick is the same within 2 % for every dt/tau (36 to 4.5)")
+
+touching, size = differences({})
+print(f"REPORT: touching lattice, deformation rms {size / math.sqrt(317):.3e} d: "
+      + ", ".join(f"dt/tau {dt}: {d:.4f}" for dt, d in touching.items()))
+c.check(touching[36] > touching[18] > touching[9],
+        f"touching lattice: the time-step difference shrinks with each halving of dt "
+        f"({touching[36]:.3f}, {touching[18]:.3f}, {touching[9]:.3f})")
+for name, extra in (("tangential no", {"tangential": "no"}), ("contacts yes", {"contacts": "yes"}),
+                    ("separate 1", {"separate": 1.0})):
+    d, size = differences(extra)
+    print(f"REPORT: touching lattice, {name}, deformation rms {size / math.sqrt(317):.3e} d: "
+          + ", ".join(f"dt/tau {dt}: {x:.4f}" for dt, x in d.items()))
+c.finish()
