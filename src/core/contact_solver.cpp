@@ -8,12 +8,25 @@ namespace wetagg {
 namespace {
 // An impulse along n changes the velocity increments of the pair's owned particles (rows
 // 3 per particle): +pi n on i, -pj n on j (pi, pj: the impulse times each inverse mass).
+// D: the components to touch; 2 where every normal lies in the xy plane (n[2] == 0, so the
+// z rows would only take exact zeros), which skips a third of the work and changes no bit.
+template <int D = 3>
 inline void spread(double *rows, int i, int j, const double *n, double pi, double pj, int nowned)
 {
   if (i < nowned)
-    for (int d = 0; d < 3; ++d) rows[3 * i + d] += pi * n[d];
+    for (int d = 0; d < D; ++d) rows[3 * i + d] += pi * n[d];
   if (j < nowned)
-    for (int d = 0; d < 3; ++d) rows[3 * j + d] -= pj * n[d];
+    for (int d = 0; d < D; ++d) rows[3 * j + d] -= pj * n[d];
+}
+
+// Normal relative velocity (v + dv)_i - (v + dv)_j along n, over the first D components.
+template <int D>
+inline double relative_normal_d(int i, int j, const double *n, const double *const *v, const double *dv)
+{
+  const double *vi = v[i], *vj = v[j], *di = dv + 3 * i, *dj = dv + 3 * j;
+  double g = (vi[0] + di[0] - vj[0] - dj[0]) * n[0] + (vi[1] + di[1] - vj[1] - dj[1]) * n[1];
+  if (D == 3) g += (vi[2] + di[2] - vj[2] - dj[2]) * n[2];
+  return g;
 }
 }    // namespace
 
@@ -36,6 +49,7 @@ bool ContactSolver::add(int i, int j, const double *n, double arm, double since,
   c.weight = 1.0;
   c.impulse = 0.0;
   c.hint = 0.0;
+  planar_all_ = planar_all_ && c.n[2] == 0.0;
   current_.push_back(watch(c, static_cast<int>(contacts_.size())));
   contacts_.push_back(c);
   return true;
@@ -59,6 +73,7 @@ void ContactSolver::add_candidate(int i, int j, const double *n, double arm, dou
   c.impulse = 0.0;
   c.hint = 0.0;
   c.g0 = 0.0;
+  planar_all_ = planar_all_ && c.n[2] == 0.0;
   candidates_.push_back(c);
 }
 
@@ -237,11 +252,9 @@ bool ContactSolver::set_weights(const std::vector<double> &sums, const double *i
 }
 
 inline double ContactSolver::relative_normal(int i, int j, const double *n, const double *const *v,
-                                             const double *dv)
+                                             const double *dv) const
 {
-  const double *vi = v[i], *vj = v[j], *di = dv + 3 * i, *dj = dv + 3 * j;
-  return (vi[0] + di[0] - vj[0] - dj[0]) * n[0] + (vi[1] + di[1] - vj[1] - dj[1]) * n[1] +
-      (vi[2] + di[2] - vj[2] - dj[2]) * n[2];
+  return planar_all_ ? relative_normal_d<2>(i, j, n, v, dv) : relative_normal_d<3>(i, j, n, v, dv);
 }
 
 inline double ContactSolver::normal_velocity(const Contact &c, const double *const *v,
@@ -255,9 +268,10 @@ ContactSolver::Watch ContactSolver::watch(const Contact &c, int entry)
   return Watch{entry, c.i, c.j, c.network, {c.n[0], c.n[1], c.n[2]}};
 }
 
+template <int D>
 inline double ContactSolver::hot_velocity(const Hot &h, const double *const *v, const double *dv)
 {
-  return relative_normal(h.i, h.j, h.n, v, dv);
+  return relative_normal_d<D>(h.i, h.j, h.n, v, dv);
 }
 
 inline double ContactSolver::violation(double impulse, double target, double g)
@@ -326,7 +340,7 @@ int ContactSolver::worst_contact(const double *const *v, const double *dv, doubl
     // during the accelerated iterations: the same numbers from their contiguous copy
     for (std::size_t q = 0; q < hot_.size(); ++q) {
       const Hot &h = hot_[q];
-      const double g = hot_velocity(h, v, dv);
+      const double g = planar_ ? hot_velocity<2>(h, v, dv) : hot_velocity<3>(h, v, dv);
       const double miss = ContactSolver::violation(h.impulse, h.target, g);
       if (miss > violation) {
         violation = miss;
@@ -374,6 +388,8 @@ void ContactSolver::apgd_begin(const double *dvx, double *dvy, int nall, const d
       }
   }
   for (const int p : touched_) seen_[p] = 0;
+  planar_ = planar_all_ ||
+      std::all_of(hot_.begin(), hot_.end(), [](const Hot &h) { return h.n[2] == 0.0; });
   for (int d = 0; d < 3 * nall; ++d) dvy[d] = dvx[d];
   theta_ = 1.0;
   hot_current_ = true;
@@ -388,13 +404,19 @@ void ContactSolver::apgd_end()
 
 double ContactSolver::apgd_gradient_step(const double *const *v, const double *dvy, int nowned)
 {
+  return planar_ ? gradient_step<2>(v, dvy, nowned) : gradient_step<3>(v, dvy, nowned);
+}
+
+template <int D>
+double ContactSolver::gradient_step(const double *const *v, const double *dvy, int nowned)
+{
   // projected, diagonally preconditioned gradient step from the extrapolated impulses;
   // the return value (restart test grad . (x_new - x_old)) counts a pair seen twice (with
   // a non-owned copy) half each time, so its sum over ranks is the same everywhere
   double restart = 0.0;
   for (std::size_t q = 0; q < hot_.size(); ++q) {
     const Hot &h = hot_[q];
-    const double g = hot_velocity(h, v, dvy);
+    const double g = hot_velocity<D>(h, v, dvy);
     const double grad = g - h.target;
     xnew_[q] = std::max(0.0, yimp_[q] - h.wmu * grad);
     const double share = (h.i < nowned && h.j < nowned) ? 1.0 : 0.5;
@@ -404,6 +426,15 @@ double ContactSolver::apgd_gradient_step(const double *const *v, const double *d
 }
 
 void ContactSolver::apgd_advance(double restart_sum, double *dvx, double *dvy, int nowned)
+{
+  if (planar_)
+    advance<2>(restart_sum, dvx, dvy, nowned);
+  else
+    advance<3>(restart_sum, dvx, dvy, nowned);
+}
+
+template <int D>
+void ContactSolver::advance(double restart_sum, double *dvx, double *dvy, int nowned)
 {
   double beta = 0.0;
   if (restart_sum > 0.0) {
@@ -422,19 +453,19 @@ void ContactSolver::apgd_advance(double restart_sum, double *dvx, double *dvy, i
     yimp_[q] = xnew_[q] + beta * step;
     xnew_[q] = step;    // kept for the extrapolated increments below
     if (step == 0.0) continue;
-    spread(dvx, h.i, h.j, h.n, step * h.inv_i, step * h.inv_j, nowned);
+    spread<D>(dvx, h.i, h.j, h.n, step * h.inv_i, step * h.inv_j, nowned);
   }
   // dvy = dvx + beta M^-1 J^T (x_new - x_old)
   for (const int p : touched_) {
     if (p >= nowned) continue;
-    for (int d = 0; d < 3; ++d) dvy[3 * p + d] = dvx[3 * p + d];
+    for (int d = 0; d < D; ++d) dvy[3 * p + d] = dvx[3 * p + d];
   }
   if (beta == 0.0) return;
   for (std::size_t q = 0; q < hot_.size(); ++q) {
     const Hot &h = hot_[q];
     const double step = beta * xnew_[q];
     if (step == 0.0) continue;
-    spread(dvy, h.i, h.j, h.n, step * h.inv_i, step * h.inv_j, nowned);
+    spread<D>(dvy, h.i, h.j, h.n, step * h.inv_i, step * h.inv_j, nowned);
   }
 }
 

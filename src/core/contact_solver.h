@@ -65,6 +65,7 @@ class ContactSolver {
     hot_current_ = false;
     candidates_.clear();
     phase_start_ = next_phase_ = 0;
+    planar_all_ = true;
   }
 
   // An overlapping pair that does not approach now but may be pushed into approach by
@@ -185,7 +186,7 @@ class ContactSolver {
   void displacements(double *dx, const double *inv_mass, int nowned);
 
  private:
-  static double relative_normal(int i, int j, const double *n, const double *const *v, const double *dv);
+  double relative_normal(int i, int j, const double *n, const double *const *v, const double *dv) const;
   double normal_velocity(const Contact &c, const double *const *v, const double *dv) const;
   static double violation(double impulse, double target, double g);
   std::vector<Contact> contacts_;
@@ -211,7 +212,14 @@ class ContactSolver {
     double n[3], wmu, target, inv_i, inv_j, impulse;
   };
   std::vector<Hot> hot_;
+  template <int D>
   static double hot_velocity(const Hot &h, const double *const *v, const double *dv);
+  // the iterations over D components: 2 where every coupled pair's normal has n[2] == 0
+  // (2D), which skips terms that are exact zeros (the same arithmetic, bit for bit)
+  template <int D> double gradient_step(const double *const *v, const double *dvy, int nowned);
+  template <int D> void advance(double restart_sum, double *dvx, double *dvy, int nowned);
+  bool planar_ = false;             // apgd_begin(): every coupled pair's normal lies in xy
+  bool planar_all_ = true;          // every entry and candidate since clear() lies in xy
   std::vector<double> warm_u_;      // warm_start(): M^-1 J^T h
   double theta_ = 1.0;
   bool warm_ = false;

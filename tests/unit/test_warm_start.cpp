@@ -156,3 +156,32 @@ TEST(WarmStart, RecordedAgglomerateStateSameAnswerFewerIterations)
     EXPECT_NEAR(momentum(s, warm4.v, k), p0, 1e-13 * scale);
   }
 }
+
+TEST(WarmStart, PlanarPathMatchesTheGeneralOne)
+{
+  // in 2D every normal has n[2] == 0 and the iterations skip the z terms (exact zeros);
+  // the same state turned into the xz plane (y -> z) takes the general 3D path, whose
+  // extra terms are then the y ones, again exact zeros: the velocities must agree
+  const State s = read_state(WETAGG_TEST_DATA_DIR "/agglomerate_state.txt");
+  ASSERT_GT(s.n(), 500);
+  State turned = s;
+  for (int i = 0; i < s.n(); ++i) {
+    std::swap(turned.x[3 * i + 1], turned.x[3 * i + 2]);
+    std::swap(turned.v[3 * i + 1], turned.v[3 * i + 2]);
+  }
+  const Result flat = resolve(s, 1e-4, true), general = resolve(turned, 1e-4, true);
+  ASSERT_TRUE(flat.converged && general.converged);
+  EXPECT_EQ(flat.phases, general.phases);
+  EXPECT_EQ(flat.iterations, general.iterations);
+  double worst = 0.0;
+  for (int i = 0; i < s.n(); ++i) {
+    worst = std::max(worst, std::fabs(flat.v[3 * i] - general.v[3 * i]));
+    worst = std::max(worst, std::fabs(flat.v[3 * i + 1] - general.v[3 * i + 2]));
+    EXPECT_EQ(general.v[3 * i + 1], 0.0);
+  }
+  // the same arithmetic (bitwise equal with this project's flags); allow for a compiler
+  // that fuses multiply-adds differently in the two paths
+  EXPECT_LE(worst, 1e-12 * flat.fastest);
+  printf("planar vs general path: largest velocity difference %.3g of the fastest approach, "
+         "%d phases, %d iterations\n", worst / flat.fastest, flat.phases, flat.iterations);
+}
