@@ -664,8 +664,10 @@ def analyse(cases, args):
             if fit is None:
                 md.append(f"| {da:g} | {ratio(da):.2f} | {t:g} | n/a (needs 4 or more St_def) | | | | | |")
                 continue
+            # a 1-sigma range wider than 3 decades (or none) says the fit does not locate a knee
+            known = fit["sigma"] is not None and math.isfinite(fit["sigma"]) and fit["sigma"] < 3.0
             rng_txt = (f"{10 ** (fit['xb'] - fit['sigma']):.3g} - {10 ** (fit['xb'] + fit['sigma']):.3g}"
-                       if fit["sigma"] is not None else "undetermined")
+                       if known else "undetermined")
             boot_txt = f"{10 ** fit['boot'][0]:.3g} - {10 ** fit['boot'][1]:.3g}" if "boot" in fit else "n/a"
             md.append(f"| {da:g} | {ratio(da):.2f} | {t:g} | {10 ** fit['xb']:.3g}{' (edge)' if fit['edge'] else ''} "
                       f"| {rng_txt} | {boot_txt} | {fit['b1']:.2f} | {fit['b2']:.2f} "
