@@ -219,8 +219,9 @@ void ContactSolver::coupling(int n, std::vector<double> &sums) const
 }
 
 namespace {
-// Bound on the sum over the other pairs l of a particle of sqrt(mu_l) |n.n_l| (its sums s
-// from coupling(), without pair k's own share a): sqrt of (sum a_l)(sum a_l (n.n_l)^2).
+// Bound on the sum over a particle's other pairs l of sqrt(mu_l) |n.n_l|, from the
+// particle's sums s (coupling()) less pair k's own share a = sqrt(mu_k) (its n.n is 1):
+// by Cauchy-Schwarz, sqrt of (sum a_l)(sum a_l (n.n_l)^2) over the other pairs.
 double cosine_coupling(const double *s, const double *n, double a)
 {
   const double others = s[0] - a;
