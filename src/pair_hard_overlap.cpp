@@ -445,7 +445,7 @@ void PairHardOverlap::report_run_counts()
 // flags: the phase's flags or'ed over ranks (ContactSolver::phase_flags).
 void PairHardOverlap::warm_start(int nlocal, int flags)
 {
-  if (!solver.warm_start_on() || !(flags & wetagg::ContactSolver::WARM_ANY)) return;
+  if (!(flags & wetagg::ContactSolver::WARM_ANY)) return;    // also: warm no
   dvy.resize(dv.size());
   solver.warm_direction(inv_mass.data(), dvy.data(), nlocal);
   const bool ghosts = flags & wetagg::ContactSolver::PHASE_GHOSTS;

@@ -49,7 +49,7 @@ bool ContactSolver::add(int i, int j, const double *n, double arm, double since,
   c.weight = 1.0;
   c.impulse = 0.0;
   c.hint = 0.0;
-  planar_all_ = planar_all_ && c.n[2] == 0.0;
+  planar_ = planar_ && c.n[2] == 0.0;
   current_.push_back(watch(c, static_cast<int>(contacts_.size())));
   contacts_.push_back(c);
   return true;
@@ -73,7 +73,7 @@ void ContactSolver::add_candidate(int i, int j, const double *n, double arm, dou
   c.impulse = 0.0;
   c.hint = 0.0;
   c.g0 = 0.0;
-  planar_all_ = planar_all_ && c.n[2] == 0.0;
+  planar_ = planar_ && c.n[2] == 0.0;
   candidates_.push_back(c);
 }
 
@@ -134,14 +134,10 @@ int ContactSolver::activate(const double *const *v, const double *dv, double thr
   return static_cast<int>(contacts_.size() - solved);
 }
 
-int ContactSolver::warm_direction(const double *inv_mass, double *u, int nowned) const
+void ContactSolver::warm_direction(const double *inv_mass, double *u, int nowned) const
 {
-  int flags = 0;
-  // a particle of this phase may be a ghost elsewhere: then some pair of the phase holds a
-  // ghost here too (pairs with a ghost are held on both sides), and its increments must go out
   for (std::size_t k = phase_start_; k < contacts_.size(); ++k) {
     const Contact &c = contacts_[k];
-    if (c.i >= nowned || c.j >= nowned) flags |= PHASE_GHOSTS;
     for (const int p : {c.i, c.j})
       if (p < nowned)
         for (int d = 0; d < 3; ++d) u[3 * p + d] = 0.0;
@@ -149,10 +145,8 @@ int ContactSolver::warm_direction(const double *inv_mass, double *u, int nowned)
   for (std::size_t k = phase_start_; k < contacts_.size(); ++k) {
     const Contact &c = contacts_[k];
     if (c.hint <= 0.0) continue;
-    flags |= WARM_ANY;
     spread(u, c.i, c.j, c.n, c.hint * inv_mass[c.i], c.hint * inv_mass[c.j], nowned);
   }
-  return flags;
 }
 
 void ContactSolver::warm_terms(const double *const *v, const double *dv, const double *u, int nowned,
@@ -189,7 +183,8 @@ void ContactSolver::warm_apply(double s, const double *inv_mass, double *dv, int
 double ContactSolver::warm_start(const double *const *v, double *dv, const double *inv_mass, int n)
 {
   if (warm_u_.size() < 3 * static_cast<std::size_t>(n)) warm_u_.resize(3 * static_cast<std::size_t>(n));
-  if (!(warm_direction(inv_mass, warm_u_.data(), n) & WARM_ANY)) return 0.0;
+  if (!(phase_flags(n) & WARM_ANY)) return 0.0;
+  warm_direction(inv_mass, warm_u_.data(), n);
   double terms[2] = {0.0, 0.0};
   warm_terms(v, dv, warm_u_.data(), n, terms);
   const double s = warm_scale(terms);
@@ -255,7 +250,7 @@ bool ContactSolver::set_weights(const std::vector<double> &sums, const double *i
 inline double ContactSolver::relative_normal(int i, int j, const double *n, const double *const *v,
                                              const double *dv) const
 {
-  return planar_all_ ? relative_normal_d<2>(i, j, n, v, dv) : relative_normal_d<3>(i, j, n, v, dv);
+  return planar_ ? relative_normal_d<2>(i, j, n, v, dv) : relative_normal_d<3>(i, j, n, v, dv);
 }
 
 inline double ContactSolver::normal_velocity(const Contact &c, const double *const *v,
@@ -389,8 +384,6 @@ void ContactSolver::apgd_begin(const double *dvx, double *dvy, int nall, const d
       }
   }
   for (const int p : touched_) seen_[p] = 0;
-  planar_ = planar_all_ ||
-      std::all_of(hot_.begin(), hot_.end(), [](const Hot &h) { return h.n[2] == 0.0; });
   for (int d = 0; d < 3 * nall; ++d) dvy[d] = dvx[d];
   theta_ = 1.0;
   hot_current_ = true;

@@ -65,7 +65,7 @@ class ContactSolver {
     hot_current_ = false;
     candidates_.clear();
     phase_start_ = next_phase_ = 0;
-    planar_all_ = true;
+    planar_ = true;
   }
 
   // An overlapping pair that does not approach now but may be pushed into approach by
@@ -157,17 +157,15 @@ class ContactSolver {
   //   s = h.(target - g) / h.A h,
   // so the start is never worse than zero impulses by that measure. Any start is valid:
   // the iterations converge to the same answer (to the solver tolerance); only their count
-  // changes. On several ranks (pair style): warm_direction fills u = M^-1 J^T h for owned
-  // rows (3 per particle; rows of particles outside the phase are not touched) and returns
-  // WARM_ANY (a hint is set) | PHASE_GHOSTS (a pair of the phase has a non-owned particle)
-  // for this rank, as phase_flags(); u goes to the ghosts (if any rank has PHASE_GHOSTS); warm_terms adds
+  // changes. On several ranks (pair style): where phase_flags() or'ed over ranks has
+  // WARM_ANY, warm_direction fills u = M^-1 J^T h for owned rows (3 per particle; rows of
+  // particles outside the phase are not touched); u goes to the ghosts (if PHASE_GHOSTS); warm_terms adds
   // this rank's shares of h.(target - g) and h.A h; with the sums over ranks, warm_apply
   // sets the impulses and adds their increments to dv (owned rows; dv then goes to the
   // ghosts). warm_start does all of it on one rank (no ghosts).
   enum { WARM_ANY = 1, PHASE_GHOSTS = 2 };
   void set_warm_start(bool on) { warm_ = on; }
-  bool warm_start_on() const { return warm_; }
-  int warm_direction(const double *inv_mass, double *u, int nowned) const;
+  void warm_direction(const double *inv_mass, double *u, int nowned) const;
   void warm_terms(const double *const *v, const double *dv, const double *u, int nowned,
                   double terms[2]) const;
   static double warm_scale(const double terms[2]);
@@ -214,12 +212,11 @@ class ContactSolver {
   std::vector<Hot> hot_;
   template <int D>
   static double hot_velocity(const Hot &h, const double *const *v, const double *dv);
-  // the iterations over D components: 2 where every coupled pair's normal has n[2] == 0
-  // (2D), which skips terms that are exact zeros (the same arithmetic, bit for bit)
+  // the iterations over D components: 2 where every normal has n[2] == 0 (planar_: 2D),
+  // which skips terms that are exact zeros (the same arithmetic, bit for bit)
   template <int D> double gradient_step(const double *const *v, const double *dvy, int nowned);
   template <int D> void advance(double restart_sum, double *dvx, double *dvy, int nowned);
-  bool planar_ = false;             // apgd_begin(): every coupled pair's normal lies in xy
-  bool planar_all_ = true;          // every entry and candidate since clear() lies in xy
+  bool planar_ = true;              // every entry and candidate since clear() lies in xy
   std::vector<double> warm_u_;      // warm_start(): M^-1 J^T h
   double theta_ = 1.0;
   bool warm_ = false;

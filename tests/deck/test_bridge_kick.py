@@ -27,7 +27,7 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-from wetagg_testlib import SOURCE, Checks, run_ok  # noqa: E402
+from wetagg_testlib import SOURCE, Checks, read_dump, run_ok  # noqa: E402
 
 DECK = open(os.path.join(SOURCE, "examples", "agglomerate", "in.kick")).read()
 STEPS = (36, 18, 9, 4.5)
@@ -39,15 +39,8 @@ def positions(extra, dt):
     variables.update(extra)
     out, wd = run_ok(DECK, variables=variables)
     c.check("KICK atoms 317 kicked 1 bridges 592" in out, f"{extra} dt {dt}: 317 disks, 1 kicked, 592 bridges")
-    rows = {}
-    with open(os.path.join(wd, "final.txt")) as fh:
-        lines = fh.read().split("\n")
-    start = lines.index("ITEM: ATOMS id x y") + 1
-    for line in lines[start:]:
-        if line.strip():
-            i, x, y = line.split()
-            rows[int(i)] = (float(x), float(y))
-    return rows
+    _, rows = read_dump(os.path.join(wd, "final.txt"))
+    return {i: (xy[0], xy[1]) for i, xy in rows.items()}
 
 
 def deformation(rows, spacing):
