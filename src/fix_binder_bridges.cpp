@@ -84,7 +84,7 @@ void each_pair_once(const Atom *atom, const NeighList *list, double extra, bool 
 
 FixBinderBridges::FixBinderBridges(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), law(LAW_CONSTANT), tau(0.0), viscosity(0.0), hmin(0.0), tangential(true),
-    contacts(false), centripetal(false), rupture(-1.0), form(0.0), tolerance(1e-8), max_iterations(1000), nbridge(nullptr),
+    contacts(false), centripetal(false), speculative(false), forces(false), rupture(-1.0), form(0.0), tolerance(1e-8), max_iterations(1000), nbridge(nullptr),
     partner(nullptr), impulse(nullptr), list(nullptr), exchange(this), comm_data(nullptr), comm_width(0),
     nbridges(0.0), ruptures(0.0), formations(0.0), dissipated(0.0), rotations(0.0), omega_z(0.0),
     last_iterations(0),
@@ -136,17 +136,23 @@ FixBinderBridges::FixBinderBridges(LAMMPS *lmp, int narg, char **arg) :
     }
     const bool known = strcmp(key, "tau") == 0 || strcmp(key, "viscosity") == 0 ||
         strcmp(key, "hmin") == 0 || strcmp(key, "tangential") == 0 || strcmp(key, "contacts") == 0 ||
-        strcmp(key, "centripetal") == 0 || strcmp(key, "rupture") == 0 ||
+        strcmp(key, "centripetal") == 0 || strcmp(key, "speculative") == 0 || strcmp(key, "forces") == 0 ||
+        strcmp(key, "rupture") == 0 ||
         strcmp(key, "form") == 0 || strcmp(key, "tolerance") == 0 || strcmp(key, "iterations") == 0;
     if (!known)
       error->all(FLERR, "Unknown fix {} keyword '{}' (expected tau, viscosity, hmin, tangential, "
-                 "contacts, centripetal, rupture, form, capture, tolerance or iterations)", style, key);
+                 "contacts, centripetal, speculative, forces, rupture, form, capture, tolerance or iterations)", style, key);
     if (iarg + 2 > narg) error->all(FLERR, "Fix {} keyword '{}' needs a value", style, key);
     const char *val = arg[iarg + 1];
-    if (strcmp(key, "tangential") == 0 || strcmp(key, "contacts") == 0 || strcmp(key, "centripetal") == 0) {
+    if (strcmp(key, "tangential") == 0 || strcmp(key, "contacts") == 0 || strcmp(key, "centripetal") == 0 ||
+        strcmp(key, "speculative") == 0 || strcmp(key, "forces") == 0) {
       if (strcmp(val, "yes") != 0 && strcmp(val, "no") != 0)
         error->all(FLERR, "Fix {} {} '{}' is not 'yes' or 'no'", style, key, val);
-      bool &flag = strcmp(key, "tangential") == 0 ? tangential : strcmp(key, "contacts") == 0 ? contacts : centripetal;
+      bool &flag = strcmp(key, "tangential") == 0 ? tangential
+          : strcmp(key, "contacts") == 0          ? contacts
+          : strcmp(key, "centripetal") == 0       ? centripetal
+          : strcmp(key, "speculative") == 0       ? speculative
+                                                  : forces;
       flag = strcmp(val, "yes") == 0;
     } else if (strcmp(key, "rupture") == 0) {
       if (strcmp(val, "none") == 0) {
@@ -555,30 +561,77 @@ void FixBinderBridges::update_topology(int &nrupt, int &nform)
   });
 }
 
-// contacts yes: the pairs of a group atom and an atom outside the group that overlap now,
-// each taken once (by the owner of the smaller ID, as formation does); the solve must not
-// leave them approaching either
+// The contacts without a bridge, each taken once (by the owner of the smaller ID, as
+// formation does). contacts yes: the pairs of a group atom and an atom outside the group
+// that overlap now; the solve must not leave them approaching either. speculative yes: the
+// pairs of two group atoms without a bridge within the list's reach, which the next drift
+// may bring together but not overlap (their bridged pairs are contacts as well, bridge_step)
 void FixBinderBridges::find_touches()
 {
   touches.clear();
-  if (!contacts || !list) return;
+  if (!(contacts || speculative) || !list) return;
   const int *mask = atom->mask;
   const tagint *tag = atom->tag;
   auto one_wet = [&](int i, int j) {
     return static_cast<bool>(mask[i] & groupbit) != static_cast<bool>(mask[j] & groupbit);
   };
-  each_pair_once(atom, list, 0.0, false, one_wet, [&](int holder, int other) {
+  auto both_wet = [&](int i, int j) { return (mask[i] & groupbit) && (mask[j] & groupbit); };
+  auto keep = [&](int holder, int other) {
     touches.push_back({tag[holder], tag[other], holder, domain->closest_image(holder, other)});
-  });
+  };
+  if (contacts) each_pair_once(atom, list, 0.0, false, one_wet, keep);
+  if (speculative)
+    each_pair_once(atom, list, neighbor->skin, false, both_wet, [&](int holder, int other) {
+      if (find_bridge(holder, tag[other]) < 0) keep(holder, other);
+    });
   std::sort(touches.begin(), touches.end(), [](const Touch &a, const Touch &b) {
     return a.ti < b.ti || (a.ti == b.ti && a.tj < b.tj);
   });
 }
 
+// the approach speed that closes a gap in one step, 0 for an overlap
+double FixBinderBridges::closing_speed(double gap) const
+{
+  return gap > 0.0 ? gap / update->dt : 0.0;
+}
+
 /* ---------------------------------------------------------------------- */
+
+// forces yes: the velocity (and spin) the step's forces and torques on the owned group atoms
+// will have added by the next drift, sign +1 before the solve, -1 after it. The velocity-Verlet
+// integrator adds dt f/m in all between this step's forces and the next drift (half in
+// final_integrate, half in the next initial_integrate), half of it after the setup's
+// forces. Taken into the solve, the bridges damp the relative motion the forces cause
+// before the drift moves it; taken out again, the integrator adds it back. (A fix defined
+// after this one adds its forces after the solve, outside it.)
+void FixBinderBridges::force_kick(double sign, bool at_setup)
+{
+  double **v = atom->v, **omega = atom->omega, **f = atom->f, **torque = atom->torque;
+  const double *radius = atom->radius, *rmass = atom->rmass;
+  const int *mask = atom->mask;
+  const int nlocal = atom->nlocal, dims = domain->dimension;
+  const double inertia = dims == 2 ? 0.5 : 0.4;    // disc, sphere
+  const double h = sign * (at_setup ? 0.5 : 1.0) * update->dt;
+  for (int i = 0; i < nlocal; ++i) {
+    if (!(mask[i] & groupbit)) continue;
+    const double dv = h / rmass[i];
+    for (int k = 0; k < dims; ++k) v[i][k] += dv * f[i][k];
+    if (!torque || !(radius[i] > 0.0)) continue;
+    const double dw = h / (inertia * rmass[i] * radius[i] * radius[i]);
+    if (dims == 2)
+      omega[i][2] += dw * torque[i][2];
+    else
+      for (int k = 0; k < 3; ++k) omega[i][k] += dw * torque[i][k];
+  }
+}
 
 void FixBinderBridges::bridge_step(bool at_setup)
 {
+  // a continued run (or a restart) starts with the velocities of a step that was solved
+  // already: solving again would damp twice
+  const bool solve = !at_setup || update->ntimestep != last_solve_step;
+  // (before the ghosts are brought up to date: they take the kick from their owners)
+  if (forces && solve) force_kick(1.0, at_setup);
   sync_ghosts();
   if (capture.on() && !at_setup) capture_dry_atoms();
   int nrupt = 0, nform = 0;
@@ -589,9 +642,6 @@ void FixBinderBridges::bridge_step(bool at_setup)
   const double *radius = atom->radius, *rmass = atom->rmass;
   const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
 
-  // a continued run (or a restart) starts with the velocities of a step that was solved
-  // already: solving again would damp twice
-  const bool solve = !at_setup || update->ntimestep != last_solve_step;
   double local_diss = 0.0;
   if (solve) {
     network.clear();
@@ -604,18 +654,24 @@ void FixBinderBridges::bridge_step(bool at_setup)
           : wetagg::lubrication_bridge_law(radius[i], radius[j], gap, viscosity, hmin);
       if (!tangential) c.ct = 0.0;
       // an overlapping pair is in contact: the solve may not leave it approaching (the
-      // collisions of this step left it so), else the next drift moves it deeper
-      const bool contact = contacts && gap < 0.0;
+      // collisions of this step left it so), else the next drift moves it deeper; with
+      // speculative contacts every bridged pair may close at most its gap in the next drift
+      const bool contact = (contacts && gap < 0.0) || speculative;
       try {
         network.add(i, j, x[i], x[j], radius[i], radius[j], c.cn, c.ct, &impulse[i][3 * h.slot],
-                    contact);
+                    contact, speculative ? closing_speed(gap) : 0.0);
       } catch (const std::exception &err) {
         error->one(FLERR, "Fix {}: bridge of atoms {} and {} on step {}: {}", style, h.ti, h.tj,
                    update->ntimestep, err.what());
       }
     }
-    for (const Touch &t : touches)
-      network.add(t.i, t.j, x[t.i], x[t.j], radius[t.i], radius[t.j], 0.0, 0.0, nullptr, true);
+    for (const Touch &t : touches) {
+      const double d[3] = {x[t.j][0] - x[t.i][0], x[t.j][1] - x[t.i][1], x[t.j][2] - x[t.i][2]};
+      const double gap = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]) - radius[t.i] - radius[t.j];
+      // (a wet-dry pair of contacts yes is an overlap: approach 0)
+      network.add(t.i, t.j, x[t.i], x[t.j], radius[t.i], radius[t.j], 0.0, 0.0, nullptr, true,
+                  closing_speed(gap));
+    }
     const double inertia = domain->dimension == 2 ? 0.5 : 0.4;    // disc, sphere
     inv_mass.resize(nall);
     inv_inertia.resize(nall);
@@ -631,6 +687,8 @@ void FixBinderBridges::bridge_step(bool at_setup)
     } catch (const std::exception &err) {
       error->one(FLERR, "Fix {}: bridge solve on step {}: {}", style, update->ntimestep, err.what());
     }
+    // (the ghosts keep the kick: they are refreshed by the next forward communication)
+    if (forces) force_kick(-1.0, at_setup);
     const auto &solved = network.bridges();
     for (size_t b = 0; b < held.size(); ++b)
       for (int k = 0; k < 3; ++k) impulse[held[b].i][3 * held[b].slot + k] = solved[b].lambda[k];

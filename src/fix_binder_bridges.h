@@ -80,6 +80,8 @@ class FixBinderBridges : public Fix {
   bool tangential;     // tangential resistance on
   bool contacts;       // overlapping pairs with a group atom may not be left approaching (off by default)
   bool centripetal;    // bridges resist the separation change of the straight-line drift (off by default)
+  bool speculative;    // pairs of group atoms may close their gap in the next drift but not overlap (off by default)
+  bool forces;         // the step's forces on group atoms enter the solve as impulses (off by default)
   double rupture;      // rupture gap s_c, or < 0: bridges never rupture
   double form;         // a bridge forms at gaps <= form
   double tolerance;    // CG relative residual
@@ -158,6 +160,8 @@ class FixBinderBridges : public Fix {
   void sync_ghosts();
   void update_topology(int &nrupt, int &nform);
   void find_touches();
+  double closing_speed(double gap) const;
+  void force_kick(double sign, bool at_setup);
   int find_bridge(int holder, tagint other) const;
   void remove_bridge(int i, int slot);
   void check_list_reach();

@@ -55,12 +55,14 @@ BridgeNetwork::BridgeNetwork(int dimension) : dim_(dimension)
 }
 
 void BridgeNetwork::add(int i, int j, const double *xi, const double *xj, double ri, double rj,
-                        double cn, double ct, const double *lambda0, bool contact)
+                        double cn, double ct, const double *lambda0, bool contact, double approach)
 {
   if (i == j) throw std::invalid_argument("BridgeNetwork::add: a bridge needs two particles");
   const bool contact_alone = contact && cn == 0.0 && ct == 0.0;
   if (!(cn > 0.0 || contact_alone) || !(ct >= 0.0))
     throw std::invalid_argument("BridgeNetwork::add: need cn > 0, ct >= 0 (cn = ct = 0: a contact)");
+  if (!(approach >= 0.0) || !std::isfinite(approach) || (approach > 0.0 && !contact))
+    throw std::invalid_argument("BridgeNetwork::add: a contact's approach speed must be finite and >= 0");
   Bridge b;
   b.i = i;
   b.j = j;
@@ -102,6 +104,7 @@ void BridgeNetwork::add(int i, int j, const double *xi, const double *xj, double
   b.active[1] = ct > 0.0;
   b.active[2] = ct > 0.0 && dim_ == 3;
   b.contact = contact;
+  b.approach = approach;
   b.held = false;
   b.local[0] = lambda0 ? dot3(lambda0, b.n) : 0.0;
   b.local[1] = lambda0 && b.active[1] ? dot3(lambda0, b.t1) : 0.0;
@@ -336,23 +339,26 @@ int BridgeNetwork::contact_gradients(int nowned, const double *inv_mass,
   for (std::size_t b = 0; b < nb; ++b)
     if (bounded(b) && x_[3 * b] < 0.0) x_[3 * b] = 0.0;
   // resistances: soft_ of the components that always have one, soft_normal_ of a contact's
-  // normal (only while it pulls), kinked_ the indices of those normals
+  // normal (only below its kink), kinked_ the indices of every contact's normal
   soft_.assign(n, 0.0);
   soft_normal_.assign(nb, 0.0);
   kinked_.clear();
   for (std::size_t b = 0; b < nb; ++b) {
     const Bridge &br = bridges_[b];
+    if (br.contact) kinked_.push_back(3 * b);
     for (int k = 0; k < 3; ++k) {
       const double c = coefficient(br, k);
       if (!br.active[k] || !(c > 0.0)) continue;
-      if (k == 0 && br.contact) {
+      if (k == 0 && br.contact)
         soft_normal_[b] = 1.0 / (c * dt);
-        kinked_.push_back(3 * b);
-      } else {
+      else
         soft_[3 * b + k] = 1.0 / (c * dt);
-      }
     }
   }
+  // h'(y) of a contact's normal: its resistance below the kink, its approach speed above
+  auto contact_slope = [&](std::size_t b, double y) {
+    return y < kink_[b] ? soft_normal_[b] * y : bridges_[b].approach;
+  };
   // ga = g* - A x: the end-of-step relative velocities of the current impulses
   std::vector<double> ga(gstar_), r(n), old_r(n);
   if (dot(x_, x_, ex) > 0.0) {
@@ -365,9 +371,9 @@ int BridgeNetwork::contact_gradients(int nowned, const double *inv_mass,
     for (std::size_t b = 0; b < nb; ++b)
       for (int k = 0; k < 3; ++k) {
         const std::size_t m = 3 * b + k;
-        // (a contact's normal resists only while it pulls)
-        const double resist = soft_[m] + (k == 0 && x_[m] < 0.0 ? soft_normal_[b] : 0.0);
-        r[m] = bridges_[b].active[k] ? ga[m] - resist * x_[m] : 0.0;
+        // (a contact's normal resists only below its kink)
+        const double own = k == 0 && bridges_[b].contact ? contact_slope(b, x_[m]) : soft_[m] * x_[m];
+        r[m] = bridges_[b].active[k] ? ga[m] - own : 0.0;
         if (k == 0 && bounded(b) && x_[m] <= 0.0 && r[m] < 0.0) r[m] = 0.0;
         rr += r[m] * r[m];
       }
@@ -393,8 +399,8 @@ int BridgeNetwork::contact_gradients(int nowned, const double *inv_mass,
       if (bounded(b) && p_[3 * b] < 0.0) bound = std::max(bound, x_[3 * b] / p_[3 * b]);
     const double amax = -ex.max(bound);
     // phi'(a) = a p.q - p.ga + sum_k p_k h'_k(x_k + a p_k), monotone and piecewise linear
-    // in a: linear in the components that always resist, kinked at y = 0 in the contact
-    // normals; its root by safeguarded Newton steps, bracketed in [lo, hi]
+    // in a: linear in the components that always resist, kinked in the contact normals;
+    // its root by safeguarded Newton steps, bracketed in [lo, hi]
     double pq = 0.0, pg = 0.0, px = 0.0, pp = 0.0;
     for (std::size_t k = 0; k < n; ++k) {
       pq += p_[k] * q_[k];
@@ -409,11 +415,10 @@ int BridgeNetwork::contact_gradients(int nowned, const double *inv_mass,
     auto derivative = [&](double a, double &slope) {
       double h = 0.0, c = 0.0;
       for (const std::size_t m : kinked_) {
+        const std::size_t b = m / 3;
         const double y = x_[m] + a * p_[m];
-        if (!(y < 0.0)) continue;
-        const double s = soft_normal_[m / 3];
-        h += p_[m] * s * y;
-        c += p_[m] * s * p_[m];
+        h += p_[m] * contact_slope(b, y);
+        if (y < kink_[b]) c += p_[m] * soft_normal_[b] * p_[m];
       }
       h = ex.sum(h);
       slope = pq + pp + ex.sum(c);
@@ -472,11 +477,21 @@ int BridgeNetwork::contact_gradients(int nowned, const double *inv_mass,
   return iterations;
 }
 
+// The right-hand side of a contact's normal in the linear system of the held set: a held
+// contact's end-of-step g_n is its approach speed (its own resistance is then out of the
+// system), a free one's is its own business (g_n*, or out of the system for a contact alone)
+void BridgeNetwork::held_rhs(std::size_t b)
+{
+  const Bridge &br = bridges_[b];
+  if (!br.contact) return;
+  gstar_[3 * b] = br.held ? gn_star_[b] - br.approach : br.cn == 0.0 ? 0.0 : gn_star_[b];
+}
+
 // One active-set update of the contact bridges from the impulses x_ (a refinement after
 // contact_gradients, which leaves it nothing to change when it converged): the end-of-step
 // normal velocity g_n = g_n* - (B M^{-1} B^T x)_n; a free contact approaching faster than
-// 'threshold' is held, a held one pulling (lambda_n < 0) is let go. Returns the number of
-// changes on all processes.
+// its approach speed plus 'threshold' is held, a held one whose contact impulse pulls
+// (lambda_n below the kink) is let go. Returns the number of changes on all processes.
 int BridgeNetwork::update_held_contacts(int nowned, const double *inv_mass,
                                         const double *inv_inertia, double threshold, BridgeExchange &ex)
 {
@@ -491,21 +506,19 @@ int BridgeNetwork::update_held_contacts(int nowned, const double *inv_mass,
     relative_velocity(br, &work_[i], &work_[i + 3], &work_[j], &work_[j + 3], dg);
     const double gn = gn_star_[b] - dg[0];
     const bool alone = br.cn == 0.0;
-    if (!br.held && gn > threshold) {
+    if (!br.held && gn > br.approach + threshold) {
       br.held = true;
-      if (alone) {
-        br.active[0] = true;    // a contact alone enters the system with its g_n*
-        gstar_[3 * b] = gn_star_[b];
-      }
+      br.active[0] = true;    // a contact alone enters the system
       ++changed;
-    } else if (br.held && x_[3 * b] < 0.0) {
+    } else if (br.held && x_[3 * b] < kink_[b]) {
       br.held = false;
       if (alone) {
         br.active[0] = false;
-        gstar_[3 * b] = x_[3 * b] = 0.0;
+        x_[3 * b] = 0.0;
       }
       ++changed;
     }
+    held_rhs(b);
   }
   return static_cast<int>(ex.sum(static_cast<double>(changed)));
 }
@@ -524,6 +537,7 @@ BridgeNetwork::Result BridgeNetwork::solve(int nowned, int nall, const double *i
 
   // right-hand side B u* (on the active components)
   gather(v, 3, w, gstar_);
+  find_stretch(v, dt);
   int ncontact = 0;
   for (const Bridge &br : bridges_)
     if (br.contact) ++ncontact;
@@ -540,14 +554,16 @@ BridgeNetwork::Result BridgeNetwork::solve(int nowned, int nall, const double *i
       const std::size_t i = 3 * static_cast<std::size_t>(br.i), j = 3 * static_cast<std::size_t>(br.j);
       double g[3];
       relative_velocity(br, v + i, w + i, v + j, w + j, g);
-      gn_star_[b] = g[0];
-      if (br.cn == 0.0 && g[0] > 0.0) alone_bb += g[0] * g[0];
+      // (with the centripetal correction the rate the drift closes the pair at)
+      gn_star_[b] = g[0] - stretch_[b];
+      const double excess = gn_star_[b] - br.approach;
+      if (br.cn == 0.0 && excess > 0.0) alone_bb += excess * excess;
     }
   }
   // centripetal: a bridge resists the change of separation the next straight-line drift
   // makes, g_n - s, not g_n alone: the system's right-hand side is B u* - s n
-  find_stretch(v, dt);
-  for (std::size_t b = 0; b < nb; ++b) gstar_[3 * b] -= stretch_[b];
+  for (std::size_t b = 0; b < nb; ++b)
+    if (bridges_[b].active[0]) gstar_[3 * b] -= stretch_[b];
   const double bb = dot(gstar_, gstar_, ex) + (contacts ? ex.sum(alone_bb) : 0.0);
   if (bb == 0.0) {
     // nothing moves relative to anything: the exact solution is lambda = 0
@@ -566,11 +582,13 @@ BridgeNetwork::Result BridgeNetwork::solve(int nowned, int nall, const double *i
   x_.resize(3 * nb);
   for (std::size_t b = 0; b < nb; ++b)
     for (int k = 0; k < 3; ++k) x_[3 * b + k] = bridges_[b].local[k];
+  kink_.assign(nb, 0.0);
   if (contacts)
     for (std::size_t b = 0; b < nb; ++b) {
       Bridge &br = bridges_[b];
       if (!br.contact) continue;
-      br.held = br.cn == 0.0 || br.local[0] > 0.0;
+      kink_[b] = br.cn * dt * br.approach;
+      br.held = br.cn == 0.0 || br.local[0] > kink_[b];
       if (br.cn == 0.0) {
         br.active[0] = true;
         gstar_[3 * b] = gn_star_[b];
@@ -586,11 +604,12 @@ BridgeNetwork::Result BridgeNetwork::solve(int nowned, int nall, const double *i
     for (std::size_t b = 0; b < nb; ++b) {
       Bridge &br = bridges_[b];
       if (!br.contact) continue;
-      br.held = x_[3 * b] > 0.0;
+      br.held = x_[3 * b] > kink_[b];
       if (br.cn == 0.0 && !br.held) {
         br.active[0] = false;
-        x_[3 * b] = gstar_[3 * b] = 0.0;
+        x_[3 * b] = 0.0;
       }
+      held_rhs(b);
     }
     // Where the nonlinear CG did not converge (soft bridges, St_def ~ 1, where the held set
     // changes the curvature most), an active set finishes from its answer: linear CG on
@@ -633,7 +652,8 @@ BridgeNetwork::Result BridgeNetwork::solve(int nowned, int nall, const double *i
     for (int k = 0; k < 3; ++k) {
       if (!br.active[k]) continue;
       const double own = resists(br, k) ? x_[3 * b + k] / (coefficient(br, k) * dt) : 0.0;
-      const double e = gend_[3 * b + k] - (k == 0 ? stretch_[b] : 0.0) - own;
+      const double target = k == 0 ? stretch_[b] + (br.held ? br.approach : 0.0) : 0.0;
+      const double e = gend_[3 * b + k] - target - own;
       s += e * e;
     }
   }
@@ -656,7 +676,6 @@ void BridgeNetwork::find_stretch(const double *v, double dt)
   if (!centripetal_) return;
   for (std::size_t b = 0; b < bridges_.size(); ++b) {
     const Bridge &br = bridges_[b];
-    if (br.contact) continue;
     const double *vi = v + 3 * static_cast<std::size_t>(br.i), *vj = v + 3 * static_cast<std::size_t>(br.j);
     double dv[3];
     for (int k = 0; k < 3; ++k) dv[k] = vi[k] - vj[k];
@@ -674,7 +693,9 @@ double BridgeNetwork::dissipation() const
   for (std::size_t b = 0; b < bridges_.size(); ++b)
     for (int k = 0; k < 3; ++k) {
       // g* itself: gstar_ holds the right-hand side, less the centripetal rate on the normal
-      const double before = gstar_[3 * b + k] + (k == 0 ? stretch_[b] : 0.0);
+      // (or, on a held contact's, its approach speed)
+      const bool contact_normal = k == 0 && bridges_[b].contact;
+      const double before = (contact_normal ? gn_star_[b] : gstar_[3 * b + k]) + (k == 0 ? stretch_[b] : 0.0);
       d += bridges_[b].local[k] * 0.5 * (before + gend_[3 * b + k]);
     }
   return d;

@@ -82,7 +82,17 @@
 
    A contact without a bridge (cn = ct = 0, e.g. a wet particle overlapping a dry one) has
    no viscous part: its normal component exists only while it is held (lambda_n = mu), so
-   it exerts nothing unless the solve would leave its pair approaching. */
+   it exerts nothing unless the solve would leave its pair approaching.
+
+   Speculative contacts (optional, per contact): a contact may be given an approach speed
+   a >= 0 and then only requires g_n <= a. With a = gap/dt for a pair a gap apart, the next
+   drift (x + dt u) may close the gap but cannot overlap the pair: the distance after a
+   straight-line drift is at least its projection on n, r + dt n.(v_j - v_i) >= R_i + R_j.
+   The collision is then resolved in the same implicit step as the bridges, on the
+   velocities the drift will use, instead of after a drift has let the particles sink into
+   each other. The dual's terms become h_k(x) = x^2/(2 c dt) for x < c dt a and
+   a x - c dt a^2/2 beyond (still C^1: the kink moved from 0 to c dt a), and a x with
+   x >= 0 for a contact alone; a = 0 is the contact above. */
 
 #ifndef WETAGG_CORE_BRIDGE_NETWORK_H
 #define WETAGG_CORE_BRIDGE_NETWORK_H
@@ -123,8 +133,11 @@ struct Bridge {
   double ai, aj;              // lever arms, ai + aj = r
   double r;                   // centre distance
   bool active[3];             // components of the impulse that are solved for
-  bool contact;               // the particles overlap: the end may not approach (g_n <= 0)
-  bool held;                  // contact held at g_n = 0 (its normal impulse pushes)
+  bool contact;               // the end of the step may not approach faster than 'approach'
+  double approach;            // a contact's largest end-of-step approach speed: g_n <= approach
+                              // (0: the particles touch or overlap; gap/dt: a speculative
+                              // contact, which the next drift may close but not overlap)
+  bool held;                  // contact held at g_n = approach (its contact impulse pushes)
   double local[3];            // impulse on j in the frame (n, t1, t2); exactly 0 if inactive
   double lambda[3];           // the same in xyz: pass it back to add() as the next warm start
 };
@@ -145,11 +158,12 @@ class BridgeNetwork {
   // so that xj - xi is the true separation) with radii ri and rj; lambda0: warm start, an
   // impulse in xyz (last step's Bridge::lambda), projected onto the bridge's active
   // components, or nullptr for zero; contact: the particles overlap and may not be left
-  // approaching (header comment); cn = ct = 0 with contact: a contact alone. Throws
-  // std::invalid_argument if i == j, r == 0, ct < 0, cn <= 0 (but for a contact alone) or
-  // a contact alone has ct != 0.
+  // approaching (header comment); cn = ct = 0 with contact: a contact alone; approach: a
+  // contact's largest end-of-step approach speed (header: "Speculative contacts"). Throws
+  // std::invalid_argument if i == j, r == 0, ct < 0, cn <= 0 (but for a contact alone), a
+  // contact alone has ct != 0, or approach is negative, not finite or set without contact.
   void add(int i, int j, const double *xi, const double *xj, double ri, double rj, double cn, double ct,
-           const double *lambda0 = nullptr, bool contact = false);
+           const double *lambda0 = nullptr, bool contact = false, double approach = 0.0);
 
   struct Result {
     int iterations = 0;     // CG iterations (one operator application each)
@@ -199,6 +213,7 @@ class BridgeNetwork {
   void invert_diagonal_blocks(const double *inv_mass, const double *inv_inertia, double dt);
   int conjugate_gradients(int nowned, const double *inv_mass, const double *inv_inertia,
                           double dt, double stop, int maxit, BridgeExchange &ex);
+  void held_rhs(std::size_t b);
   int update_held_contacts(int nowned, const double *inv_mass, const double *inv_inertia,
                            double threshold, BridgeExchange &ex);
   int contact_gradients(int nowned, const double *inv_mass, const double *inv_inertia,
@@ -221,6 +236,8 @@ class BridgeNetwork {
   std::vector<double> block_;              // 9 per bridge: inverse of the diagonal block
   std::vector<double> gstar_, gend_;       // 3 per bridge: the right-hand side B u* - s n, g after
   std::vector<double> gn_star_;            // 1 per bridge: g_n before the solve (contacts)
+  std::vector<double> kink_;               // 1 per bridge: a contact's normal impulse at which
+                                           // it is held (c_n dt approach; 0 for a contact alone)
   std::vector<double> stretch_;            // 1 per bridge: the centripetal rate s (or 0)
   bool centripetal_ = false;
   std::vector<double> soft_, soft_normal_; // contact solve: resistances 1/(c dt) (below)

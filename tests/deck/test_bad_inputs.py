@@ -380,6 +380,8 @@ case("bridges: non-integer iterations", bridges(CONST + " iterations 2.5"), "2.5
 case("bridges: tangential maybe", bridges(CONST + " tangential maybe"), "tangential 'maybe' is not 'yes' or 'no'")
 case("bridges: contacts maybe", bridges(CONST + " contacts maybe"), "contacts 'maybe' is not 'yes' or 'no'")
 case("bridges: centripetal 1", bridges(CONST + " centripetal 1"), "centripetal '1' is not 'yes' or 'no'")
+case("bridges: speculative on", bridges(CONST + " speculative on"), "speculative 'on' is not 'yes' or 'no'")
+case("bridges: forces 2", bridges(CONST + " forces 2"), "forces '2' is not 'yes' or 'no'")
 case("bridges: unknown keyword", bridges(CONST + " capillary 1"), "Unknown fix binder/bridges keyword 'capillary'")
 case("bridges: keyword without value", bridges(CONST + " rupture"), "keyword 'rupture' needs a value")
 case("bridges: unknown law", bridges("law sticky tau 0.1"), "Unknown fix binder/bridges law 'sticky'")

@@ -17,8 +17,19 @@ time steps as ||u_dt - u_ref|| / ||u_ref||.
    18 and 9; the same at a 10 times larger kick, so it is not the geometry's change).
    Asserted: the difference shrinks with every halving of dt (the scheme converges);
    reported: its size, also with the bridges' tangential part off, with contacts yes and
-   with separate 1. doc/validation.md ("Where the time-step dependence comes from") uses
-   these numbers.
+   with separate 1.
+3. Touching lattice with speculative contacts (fix binder/bridges speculative yes: the
+   e = 0 collisions between bridged disks are resolved in the bridge solve, on the
+   velocities of the coming drift, which can close a gap but not overlap a pair). Asserted:
+   within 4 % at every dt/tau and below a fifth of the difference without them (session 14:
+   1.8 %, 1.1 %, 0.5 %).
+4. examples/agglomerate/in.flow: the same lattice deformed by a smooth drag towards simple
+   shear (fix addforce), no collisions; E after 5 strain units at dt/tau 36, 18, 9 against
+   4.5. Without 'forces yes' the drag's velocity change is added after the bridge solve and
+   drifts undamped: E - 1 at dt/tau 36 is 39 % above its value at 4.5 (reported). With
+   'forces yes' and 'centripetal yes', asserted within 3 % at every dt/tau (session 14:
+   1.0 %, 0.5 %, 0.2 %).
+doc/validation.md ("Where the time-step dependence comes from") uses these numbers.
 
   python3 tests/deck/test_bridge_kick.py
 """
@@ -30,6 +41,7 @@ sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 from wetagg_testlib import SOURCE, Checks, read_dump, run_ok  # noqa: E402
 
 DECK = open(os.path.join(SOURCE, "examples", "agglomerate", "in.kick")).read()
+FLOW = open(os.path.join(SOURCE, "examples", "agglomerate", "in.flow")).read()
 STEPS = (36, 18, 9, 4.5)
 c = Checks()
 
@@ -85,4 +97,36 @@ for name, extra in (("tangential no", {"tangential": "no"}), ("contacts yes", {"
     d, size = differences(extra)
     print(f"REPORT: touching lattice, {name}, deformation rms {size / math.sqrt(317):.3e} d: "
           + ", ".join(f"dt/tau {dt}: {x:.4f}" for dt, x in d.items()))
+
+speculative, size = differences({"speculative": "yes"})
+print(f"REPORT: touching lattice, speculative yes, deformation rms {size / math.sqrt(317):.3e} d: "
+      + ", ".join(f"dt/tau {dt}: {x:.4f}" for dt, x in speculative.items()))
+c.check(all(speculative[dt] < 0.04 and speculative[dt] < touching[dt] / 5 for dt in STEPS[:-1]),
+        "touching lattice, speculative contacts: within 4 % of dt/tau 4.5 at every dt/tau, and below a fifth "
+        "of the difference without them (" + ", ".join(f"{speculative[dt]:.4f} against {touching[dt]:.4f}"
+                                                       for dt in STEPS[:-1]) + ")")
+
+
+def flow_elongation(extra, dt):
+    variables = {"dt": dt}
+    variables.update(extra)
+    out, _ = run_ok(FLOW, variables=variables)
+    line = next(ln for ln in out.splitlines() if ln.startswith("FLOW "))
+    words = line.split()
+    c.check("atoms 317" in line and float(words[words.index("time") + 1]) == 5004.0,
+            f"flow {extra} dt {dt}: 317 disks, 5 strain units")
+    return float(words[words.index("E") + 1])
+
+
+for name, extra, bound in (("forces no", {}, None),
+                           ("forces yes, centripetal yes", {"forces": "yes", "centripetal": "yes"}, 0.03)):
+    e1 = {dt: flow_elongation(extra, dt) - 1.0 for dt in STEPS}
+    ref = e1[STEPS[-1]]
+    rel = {dt: abs(e1[dt] - ref) / ref for dt in STEPS[:-1]}
+    print(f"REPORT: smooth drag, {name}: E(5) - 1 = " + ", ".join(f"{e1[dt]:.6f} at dt/tau {dt}" for dt in STEPS)
+          + "; relative difference from dt/tau 4.5: " + ", ".join(f"{rel[dt]:.4f}" for dt in STEPS[:-1]))
+    if bound is not None:
+        c.check(all(r < bound for r in rel.values()),
+                f"smooth drag, {name}: E(5) - 1 within {bound:.0%} of dt/tau 4.5 at every dt/tau "
+                f"({', '.join(f'{r:.4f}' for r in rel.values())})")
 c.finish()

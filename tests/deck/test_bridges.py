@@ -8,7 +8,9 @@
    and processor boundaries, 1 vs 2 ranks; 6. restart; 7. virial; 8. capture of dry disks;
    9. contacts: the solve does not leave an overlapping bridged pair approaching; 10. nor a
    wet disk approaching a dry one it overlaps; 11. centripetal: a rigidly turning bridged
-   pair keeps its separation
+   pair keeps its separation; 12. speculative: two wet disks closing a gap meet without
+   overlapping, 1 and 2 ranks (sections 5 and 6 also run with speculative contacts); 13.
+   forces: a bridged pair pulled apart by constant forces separates at the steady rate
    (bad input: test_bad_inputs.py)."""
 import math
 import os
@@ -431,12 +433,12 @@ c.check(abs(va - va0) < 1e-12 and va > 0, f"after the rupture pair A separates a
 # 5. A bridged cluster straddling the periodic y boundary (Lees-Edwards: fix deform xy
 # erate remap v) and the processor boundary: the same trajectory on 1 and 2 ranks.
 # ---------------------------------------------------------------------------------------
-def shear_deck(data):
+def shear_deck(data, extra=""):
     return head(cutoff=2.0) + f"""read_data {data}
 {tail()}
 velocity all ramp vx -3.0 3.0 y -6 6 sum yes units box
 fix shear all deform 1 xy erate 0.5 remap v flip yes
-fix br all binder/bridges law constant tau 0.05 form 0.05 rupture 0.055 tolerance {CG_TOL}
+fix br all binder/bridges law constant tau 0.05 form 0.05 rupture 0.055 tolerance {CG_TOL}{extra}
 compute pa all property/atom omegaz
 variable sp atom mass*sqrt(vx^2+vy^2)
 compute sums all reduce sum v_sp
@@ -459,19 +461,20 @@ for a in atoms:
     y = a[4] - 12.0 if a[4] >= 6.0 else a[4]
     wrapped.append((*a[:4], y, *a[5:]))
 write_data(data, wrapped, 2, box=(-6, 6, -6, 6), tilt=0.0)
-res = {}
-for np_ in (1, 2):
-    out, w = run_ok(shear_deck(data), nprocs=np_)
-    rows = thermo(out)
-    res[np_] = (rows, read_dump(os.path.join(w, "final.dump"))[1])
-d = dump_diff(res[1][1], res[2][1])
-r1, r2 = res[1][0], res[2][0]
-same_counts = all(a[k] == b[k] for a, b in zip(r1, r2) for k in ("f_br[1]", "f_br[2]", "f_br[3]"))
-c.check(d < 1e-11 and same_counts and r1[0]["f_br[1]"] > 50 and r1[-1]["f_br[2]"] > 0,
-        f"cluster across the Lees-Edwards boundary and the processor boundary: {r1[0]['f_br[1]']:.0f} bridges "
-        f"at start, {r1[-1]['f_br[1]']:.0f} after 200 steps ({r1[-1]['f_br[2]']:.0f} ruptured, "
-        f"{r1[-1]['f_br[3]']:.0f} formed); 1 vs 2 ranks differ "
-        f"by {d:.1e}, counts identical")
+for extra in ("", " speculative yes"):
+    res = {}
+    for np_ in (1, 2):
+        out, w = run_ok(shear_deck(data, extra), nprocs=np_)
+        rows = thermo(out)
+        res[np_] = (rows, read_dump(os.path.join(w, "final.dump"))[1])
+    d = dump_diff(res[1][1], res[2][1])
+    r1, r2 = res[1][0], res[2][0]
+    same_counts = all(a[k] == b[k] for a, b in zip(r1, r2) for k in ("f_br[1]", "f_br[2]", "f_br[3]"))
+    c.check(d < 1e-11 and same_counts and r1[0]["f_br[1]"] > 50 and r1[-1]["f_br[2]"] > 0,
+            f"cluster across the Lees-Edwards boundary and the processor boundary{extra}: {r1[0]['f_br[1]']:.0f} "
+            f"bridges at start, {r1[-1]['f_br[1]']:.0f} after 200 steps ({r1[-1]['f_br[2]']:.0f} ruptured, "
+            f"{r1[-1]['f_br[3]']:.0f} formed); 1 vs 2 ranks differ "
+            f"by {d:.1e}, counts identical")
 
 
 # ---------------------------------------------------------------------------------------
@@ -491,8 +494,8 @@ atoms += [(26, 1.0, 1.0, 5.0, 5.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
           (28, 1.0, 1.0, -6.0, -5.0, 0.0, 0.25, 0.0, 0.0, 0.0, 0.0, 0.0),
           (29, 1.0, 1.0, -4.5175, -5.0, 0.0, -0.25, 0.0, 0.0, 0.0, 0.0, 0.0)]
 write_data(data, atoms, 2)
-fixes = f"""{tail()}
-fix br all binder/bridges law constant tau 0.5 rupture 0.04 form 0.03 tolerance 1e-10
+FIXES = f"""{tail()}
+fix br all binder/bridges law constant tau 0.5 rupture 0.04 form 0.03 tolerance 1e-10{{extra}}
 timestep 0.01
 thermo_style custom step f_br[1] f_br[2] f_br[3] f_br[4]
 thermo_modify norm no format float %.17g
@@ -501,7 +504,8 @@ thermo {N}
 final = f"""dump d all custom {2 * N} final.dump id x y vx vy omegaz
 dump_modify d sort id format float %.17g
 """
-for np_ in (1, 2):
+for np_, extra in ((1, ""), (2, ""), (1, " speculative yes"), (2, " speculative yes")):
+    fixes = FIXES.replace("{extra}", extra)
     out_full, wfull = run_ok(head(cutoff=2.0) + f"read_data {data}\n" + fixes + f"run {N}\n" + final + f"run {N}\n",
                              workdir=workdir(), nprocs=np_)
     out_a, wsplit = run_ok(head(cutoff=2.0) + f"read_data {data}\n" + fixes +
@@ -519,7 +523,7 @@ read_restart half.restart
     th = thermo(out_a)[-1]    # at the restart point: the rupture and the formation are still to come
     later = th["f_br[2]"] < tf["f_br[2]"] and th["f_br[3]"] < tf["f_br[3]"]
     c.check(d == 0.0 and counters and later,
-            f"restart after {N} of {2 * N} steps, {np_} rank(s): positions, velocities, spins bit-identical "
+            f"restart after {N} of {2 * N} steps, {np_} rank(s){extra}: positions, velocities, spins bit-identical "
             f"(max difference {d:.1e}); bridges {tf['f_br[1]']:.0f}/{tb['f_br[1]']:.0f}, ruptures "
             f"{th['f_br[2]']:.0f} at the restart, {tf['f_br[2]']:.0f}/{tb['f_br[2]']:.0f} at the end, formations "
             f"{th['f_br[3]']:.0f}, {tf['f_br[3]']:.0f}/{tb['f_br[3]']:.0f}, dissipation "
@@ -786,6 +790,94 @@ for flag, lo, hi in (("no", 0.9 * 19, 1.1 * 19), ("yes", 0.9, 1.1)):
     c.check(lo < ratio < hi and nb == 1,
             f"rotating pair, centripetal {flag}: stretch of one revolution {ratio:.3f} x 2 pi omega tau r "
             f"(expected {lo:.2f}-{hi:.2f}), bridges {nb:g}")
+
+
+# 12. speculative: wet disks A (x = -0.5) and B (x = 0.83, gap 0.33, no bridge: form 0.001)
+# with B moving towards A at 1, dt = 0.1, e = 0 collisions. Without speculative contacts the
+# fourth drift takes B 0.07 into A before the collision stops the pair; with them the third
+# step's solve lets the pair close only its remaining gap of 0.03, so the drift brings it to
+# touching, no further, and a bridge forms there. Either way the pair ends moving together
+# at -0.5 (momentum -1). The processor boundary (x = 0) separates A from B on 2 ranks.
+def closing_pair(flag, nprocs):
+    layout = "processors 2 1 1\n" if nprocs == 2 else ""
+    deck = head(extra=layout) + f"""region box block -6 6 -6 6 -0.5 0.5 units box
+create_box 1 box
+create_atoms 1 single -0.5 0.0 0.0 units box
+create_atoms 1 single 0.83 0.0 0.0 units box
+set group all diameter 1.0
+set group all mass 1.0
+set atom 2 vx -1.0
+{tail()}
+fix br all binder/bridges law constant tau 0.05 form 0.001 tolerance 1e-13 speculative {flag}
+timestep 0.1
+variable gap equal sqrt((x[2]-x[1])^2+(y[2]-y[1])^2)-1.0
+variable u1 equal vx[1]
+variable u2 equal vx[2]
+compute p all reduce sum vx
+thermo_style custom step v_gap v_u1 v_u2 c_p f_br[1]
+thermo_modify norm no format float %.17g
+thermo 1
+run 8
+"""
+    return thermo(run_ok(deck, workdir=workdir(), nprocs=nprocs)[0])
+
+
+for flag, nprocs in (("no", 1), ("yes", 1), ("yes", 2)):
+    rows = closing_pair(flag, nprocs)
+    deepest = -min(r["v_gap"] for r in rows)
+    end = rows[-1]
+    drift = max(abs(r["c_p"] + 1.0) for r in rows)
+    together = abs(end["v_u1"] + 0.5) < 1e-12 and abs(end["v_u2"] + 0.5) < 1e-12
+    label = f"closing pair, speculative {flag} on {nprocs} rank(s)"
+    if flag == "no":
+        c.check(abs(deepest - 0.07) < 1e-9 and together and drift < 1e-14,
+                f"{label}: B sinks {deepest:.4f} into A (0.07 expected) before the collision; ends at "
+                f"{end['v_u1']:.6f}, {end['v_u2']:.6f}; momentum drift {drift:.1e}")
+    else:
+        c.check(deepest < 1e-12 and together and end["f_br[1]"] == 1 and drift < 1e-14,
+                f"{label}: deepest overlap {deepest:.1e}, a bridge formed ({end['f_br[1]']:.0f}); ends at "
+                f"{end['v_u1']:.6f}, {end['v_u2']:.6f}; momentum drift {drift:.1e}")
+
+
+# 13. forces: two touching bridged discs (d = m = 1) pulled apart by fix addforce, -F on 1
+# and +F on 2, dt/tau = 36. The relative velocity obeys dg/dt = 2F/m - 2 c g/m (c = m_red/tau):
+# steady separation at F/c. With 'forces yes' the step's forces enter the solve, which is
+# then backward Euler with the forces explicit: the drift separates the pair at exactly F/c.
+# Without, the integrator adds dt f/m after the solve, undamped, and the drift separates it
+# at F/c (1 + dt/tau) = 37 F/c. 1 and 2 ranks (the discs on different ranks).
+def pulled_pair(flag, nprocs):
+    tau, dt, F = 0.01, 0.36, 0.01
+    layout = "processors 2 1 1\n" if nprocs == 2 else ""
+    deck = head(extra=layout) + f"""region box block -6 6 -6 6 -0.5 0.5 units box
+create_box 1 box
+create_atoms 1 single -0.5 0.0 0.0 units box
+create_atoms 1 single 0.5 0.0 0.0 units box
+set group all diameter 1.0
+set group all mass 1.0
+group one id 1
+group two id 2
+{tail()}
+fix pull1 one addforce {-F!r} 0.0 0.0
+fix pull2 two addforce {F!r} 0.0 0.0
+fix br all binder/bridges law constant tau {tau!r} form 1e-9 tolerance 1e-13 forces {flag}
+timestep {dt!r}
+variable r equal x[2]-x[1]
+compute p all reduce sum vx
+thermo_style custom step v_r c_p f_br[1]
+thermo_modify norm no format float %.17g
+thermo 10
+run 50
+"""
+    rows = thermo(run_ok(deck, workdir=workdir(), nprocs=nprocs)[0])
+    rate = (rows[-1]["v_r"] - rows[-2]["v_r"]) / (10 * dt)
+    return rate / (F / (0.5 / tau)), max(abs(r["c_p"]) for r in rows), rows[-1]["f_br[1]"]
+
+
+for flag, nprocs, expected in (("no", 1, 37.0), ("yes", 1, 1.0), ("yes", 2, 1.0)):
+    ratio, drift, nb = pulled_pair(flag, nprocs)
+    c.check(abs(ratio - expected) < 1e-6 * expected and drift < 1e-14 and nb == 1,
+            f"pulled pair, forces {flag} on {nprocs} rank(s): steady separation rate {ratio:.9f} x F/c "
+            f"(expected {expected:g}); momentum drift {drift:.1e}")
 
 
 c.finish()

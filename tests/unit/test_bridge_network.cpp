@@ -136,7 +136,8 @@ Vec3 relative_velocity(const Particles &P, const Link &l)
 }
 
 void build(BridgeNetwork &net, const Particles &P, const std::vector<Link> &links,
-           const std::vector<Vec3> *warm = nullptr, const std::vector<bool> *contact = nullptr)
+           const std::vector<Vec3> *warm = nullptr, const std::vector<bool> *contact = nullptr,
+           const std::vector<double> *approach = nullptr)
 {
   net.clear();
   for (std::size_t b = 0; b < links.size(); ++b) {
@@ -144,7 +145,8 @@ void build(BridgeNetwork &net, const Particles &P, const std::vector<Link> &link
     Vec3 xj;
     for (int k = 0; k < 3; ++k) xj[k] = P.x[3 * l.j + k] + l.shift[k];
     net.add(l.i, l.j, &P.x[3 * l.i], xj.data(), P.R[l.i], P.R[l.j], l.cn, l.ct,
-            warm ? (*warm)[b].data() : nullptr, contact ? bool((*contact)[b]) : false);
+            warm ? (*warm)[b].data() : nullptr, contact ? bool((*contact)[b]) : false,
+            approach ? (*approach)[b] : 0.0);
   }
 }
 
@@ -1091,7 +1093,10 @@ TEST(BridgeNetwork, ContactAloneStopsAPairWithoutBridges)
 // contact impulse pulls, the two are complementary, the other bridges keep lambda = dt C g),
 // conserves momentum and angular momentum to round-off and does not create energy; 1 and
 // 2 "ranks" agree.
-void contact_cluster_checks(int dim, int maxit = 1000)
+// speculative: every link is a contact, one a gap apart with the approach speed gap/dt that
+// closes it in the next drift (header, "Speculative contacts"); then no pair may overlap
+// after the drift x + dt v that did not overlap before, nor overlap deeper.
+void contact_cluster_checks(int dim, int maxit = 1000, bool speculative = false)
 {
   Cluster c = make_cluster(dim, 4321u + dim);
   const int N = c.P.n();
@@ -1103,12 +1108,15 @@ void contact_cluster_checks(int dim, int maxit = 1000)
   for (int p = 0; p < N; ++p)
     for (int k = 0; k < dim; ++k) c.P.v[3 * p + k] += 0.5 * (centre[k] - c.P.x[3 * p + k]);
   std::vector<bool> contact(c.links.size());
+  std::vector<double> approach(c.links.size(), 0.0), gap(c.links.size());
   int ncontact = 0;
   for (std::size_t b = 0; b < c.links.size(); ++b) {
     const Link &l = c.links[b];
     Vec3 d;
     for (int k = 0; k < 3; ++k) d[k] = c.P.x[3 * l.j + k] - c.P.x[3 * l.i + k];
-    contact[b] = norm(d) < c.P.R[l.i] + c.P.R[l.j];
+    gap[b] = norm(d) - c.P.R[l.i] - c.P.R[l.j];
+    contact[b] = speculative || gap[b] < 0.0;
+    if (speculative) approach[b] = std::max(gap[b], 0.0) / dt;
     ncontact += contact[b];
   }
   ASSERT_GT(ncontact, 10);
@@ -1130,7 +1138,8 @@ void contact_cluster_checks(int dim, int maxit = 1000)
   plain.solve(N, N, Q.im.data(), Q.iI.data(), Q.v.data(), Q.w.data(), dt, tol, 1000, ex);
   int approaching = 0;
   for (std::size_t b = 0; b < c.links.size(); ++b)
-    if (contact[b] && dot(relative_velocity(Q, c.links[b]), geometry(Q, c.links[b]).n) > 1e-6) ++approaching;
+    if (contact[b] && dot(relative_velocity(Q, c.links[b]), geometry(Q, c.links[b]).n) > approach[b] + 1e-6)
+      ++approaching;
   ASSERT_GT(approaching, 3);    // without contacts the solve leaves some approaching
 
   Particles P = c.P;
@@ -1139,7 +1148,7 @@ void contact_cluster_checks(int dim, int maxit = 1000)
   double gscale = 0.0;
   for (const Link &l : c.links) gscale = std::max(gscale, norm(relative_velocity(P, l)));
   BridgeNetwork net(dim);
-  build(net, P, c.links, nullptr, &contact);
+  build(net, P, c.links, nullptr, &contact, &approach);
   const BridgeNetwork::Result res =
       net.solve(N, N, P.im.data(), P.iI.data(), P.v.data(), P.w.data(), dt, tol, maxit, ex);
   EXPECT_TRUE(res.converged) << "residual " << res.residual << " exhausted " << res.exhausted;
@@ -1169,12 +1178,13 @@ void contact_cluster_checks(int dim, int maxit = 1000)
       if (l.cn == 0.0) {
         EXPECT_EQ(br.local[1], 0.0);
       }
-      const double mu = br.local[0] - (br.held ? 0.0 : viscous);
-      worst_gn = std::max(worst_gn, gn);
+      // a held contact's viscous part is that of its approach speed
+      const double mu = br.local[0] - (br.held ? dt * l.cn * approach[b] : viscous);
+      worst_gn = std::max(worst_gn, gn - approach[b]);
       if (br.held) worst_mu = std::min(worst_mu, mu);
-      worst_product = std::max(worst_product, std::fabs(mu * gn));
+      worst_product = std::max(worst_product, std::fabs(mu * (gn - approach[b])));
       if (br.held) {
-        EXPECT_NEAR(gn, 0.0, 1e-8 * gscale);
+        EXPECT_NEAR(gn, approach[b], 1e-8 * gscale);
       }
     } else {
       worst_res = std::max(worst_res, std::fabs(br.local[0] - viscous));
@@ -1185,10 +1195,25 @@ void contact_cluster_checks(int dim, int maxit = 1000)
   EXPECT_GE(worst_mu, 0.0);                    // no held contact pulls
   EXPECT_LE(worst_product, 1e-8 * gscale * gscale * 40.0);
   EXPECT_LE(worst_res, 1e-7 * gscale * 80.0);  // lambda_n = dt c_n g_n elsewhere
-  std::printf("[contact cluster %dD, maxit %d] %d contacts (%d without bridge), %d approaching without "
-              "them, %d held; %d iterations; worst g_n %.2e, least mu %.3e, |mu g_n| %.2e\n",
-              dim, maxit, ncontact, alone, approaching, res.held, res.iterations, worst_gn, worst_mu,
-              worst_product);
+  // the drift the velocities are meant for: no contact ends closer than it started or than
+  // touching, beyond the tolerance
+  double worst_overlap = 0.0;
+  for (std::size_t b = 0; b < c.links.size(); ++b) {
+    if (!contact[b]) continue;
+    const Link &l = c.links[b];
+    Vec3 d;
+    for (int k = 0; k < 3; ++k)
+      d[k] = c.P.x[3 * l.j + k] + dt * P.v[3 * l.j + k] - c.P.x[3 * l.i + k] - dt * P.v[3 * l.i + k];
+    if (dim == 2) d[2] = 0.0;
+    const double after = norm(d) - c.P.R[l.i] - c.P.R[l.j];
+    if (speculative) worst_overlap = std::max(worst_overlap, std::min(gap[b], 0.0) - after);
+  }
+  EXPECT_LE(worst_overlap, 1e-8 * gscale * dt);
+  std::printf("[contact cluster %dD, maxit %d%s] %d contacts (%d without bridge), %d approaching "
+              "beyond their speed without them, %d held; %d iterations; worst g_n - a %.2e, least mu %.3e, "
+              "|mu (g_n - a)| %.2e, worst overlap after the drift %.2e\n",
+              dim, maxit, speculative ? ", speculative" : "", ncontact, alone, approaching, res.held,
+              res.iterations, worst_gn, worst_mu, worst_product, worst_overlap);
 }
 
 TEST(BridgeNetwork, ContactCluster2D)
@@ -1208,6 +1233,94 @@ TEST(BridgeNetwork, ContactClusterFinishedByActiveSet)
 {
   contact_cluster_checks(2, 40);
   contact_cluster_checks(3, 100);
+}
+
+// Speculative contacts: every pair of the cluster a contact, those a gap apart allowed to
+// close it in the next drift but not to overlap
+TEST(BridgeNetwork, SpeculativeContactCluster2D)
+{
+  contact_cluster_checks(2, 1000, true);
+}
+
+TEST(BridgeNetwork, SpeculativeContactCluster3D)
+{
+  contact_cluster_checks(3, 1000, true);
+}
+
+// (the nonlinear CG needs 128 and 130 iterations above)
+TEST(BridgeNetwork, SpeculativeContactClusterFinishedByActiveSet)
+{
+  contact_cluster_checks(2, 80, true);
+  contact_cluster_checks(3, 100, true);
+}
+
+// A bridged pair a gap h apart, approaching with g0 (dt = 1): as a speculative contact
+// (approach h/dt) it ends at g_n = h/dt exactly when the bridge alone would leave it closing
+// faster, so the drift brings it to touching, no further; when the bridge alone already
+// slows it below h/dt the contact never acts (bit for bit the plain bridge). The same for a
+// contact alone (no bridge), which otherwise leaves the pair exactly as it was.
+TEST(BridgeNetwork, SpeculativeContactClosesTheGapWithoutOverlap)
+{
+  const double h = 0.05, dt = 1.0;
+  for (const bool bridged : {true, false})
+    for (const double g0 : {10.0, 0.5 * h}) {
+      Particles P;
+      P.dim = 2;
+      P.add({0.0, 0.0, 0.0}, 0.5, 1.0, 0.125);
+      P.add({1.0 + h, 0.0, 0.0}, 0.5, 2.0, 0.25);
+      P.v = {g0, 0.3, 0.0, 0.0, 0.0, 0.0};
+      P.w = {0.0, 0.0, 0.2, 0.0, 0.0, -0.1};
+      Particles Q = P;
+      const Link l{0, 1, {0.0, 0.0, 0.0}, bridged ? 40.0 : 0.0, bridged ? 20.0 : 0.0};
+      const std::vector<bool> contact{true};
+      const std::vector<double> approach{h / dt};
+      SerialExchange ex;
+      BridgeNetwork net(2), plain(2);
+      build(net, P, {l}, nullptr, &contact, &approach);
+      const BridgeNetwork::Result res =
+          net.solve(2, 2, P.im.data(), P.iI.data(), P.v.data(), P.w.data(), dt, 1e-14, 20, ex);
+      if (bridged) {
+        build(plain, Q, {l});
+        plain.solve(2, 2, Q.im.data(), Q.iI.data(), Q.v.data(), Q.w.data(), dt, 1e-14, 20, ex);
+      }
+      const double gap_after = (P.x[3] + dt * P.v[3]) - (P.x[0] + dt * P.v[0]) - 1.0;
+      const bool closes = bridged ? relative_velocity(Q, l)[0] > h / dt : g0 > h / dt;
+      EXPECT_EQ(res.held, closes ? 1 : 0);
+      if (closes) {
+        EXPECT_NEAR(relative_velocity(P, l)[0], h / dt, 1e-14);
+        EXPECT_NEAR(gap_after, 0.0, 1e-14);
+        // the impulse that does it: the reduced mass times the change of approach speed
+        EXPECT_NEAR(net.bridges()[0].local[0], 2.0 / 3.0 * (g0 - h / dt), 1e-14);
+      } else {
+        EXPECT_GT(gap_after, 0.0);
+        if (bridged) {
+          // (the nonlinear CG's arithmetic, not the linear CG's: equal to round-off)
+          for (int k = 0; k < 6; ++k) {
+            EXPECT_NEAR(P.v[k], Q.v[k], 1e-15);
+            EXPECT_NEAR(P.w[k], Q.w[k], 1e-15);
+          }
+        } else {
+          EXPECT_EQ(net.bridges()[0].local[0], 0.0);
+          EXPECT_EQ(P.v[0], g0);
+        }
+      }
+      EXPECT_NEAR(P.momentum()[0], g0, 1e-15);
+      EXPECT_NEAR(P.momentum()[1], 0.3, 1e-15);
+      std::printf("[speculative pair] %s, g0 %g: end g_n %.6f (h/dt %.3f), gap after the drift %+.2e, %d held\n",
+                  bridged ? "bridged" : "contact alone", g0, relative_velocity(P, l)[0], h / dt,
+                  gap_after, res.held);
+    }
+}
+
+// A bad approach speed is refused
+TEST(BridgeNetwork, SpeculativeApproachMustBeFiniteAndNonNegative)
+{
+  BridgeNetwork net(2);
+  const double xi[3] = {0.0, 0.0, 0.0}, xj[3] = {1.1, 0.0, 0.0};
+  EXPECT_THROW(net.add(0, 1, xi, xj, 0.5, 0.5, 1.0, 1.0, nullptr, true, -1.0), std::invalid_argument);
+  EXPECT_THROW(net.add(0, 1, xi, xj, 0.5, 0.5, 1.0, 1.0, nullptr, true, HUGE_VAL), std::invalid_argument);
+  EXPECT_THROW(net.add(0, 1, xi, xj, 0.5, 0.5, 1.0, 1.0, nullptr, false, 0.1), std::invalid_argument);
+  EXPECT_NO_THROW(net.add(0, 1, xi, xj, 0.5, 0.5, 1.0, 1.0, nullptr, true, 0.1));
 }
 
 // ---------------------------------------------------------------------------------------
