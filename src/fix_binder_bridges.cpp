@@ -260,6 +260,17 @@ void FixBinderBridges::init()
                  "bridged atoms must move freely (fix nve/sphere or fix binder/stokes)", style,
                  other->id, other->style, both, group->names[igroup]);
   }
+  // forces yes takes dt f/m into the solve and out again for velocity Verlet to add back;
+  // fix binder/stokes integrates its group with its own drag step instead
+  for (int f = 0; f < modify->nfix && forces; ++f) {
+    const Fix *other = modify->fix[f];
+    if (strcmp(other->style, "binder/stokes") != 0) continue;
+    const int both = wetagg::atoms_in_both(lmp, groupbit, other->groupbit);
+    if (both)
+      error->all(FLERR, "Fix {} forces yes: fix {} (binder/stokes) integrates {} atoms of group {}; "
+                 "forces yes needs a velocity-Verlet integrator such as fix nve/sphere", style,
+                 other->id, both, group->names[igroup]);
+  }
   if (capture.on() && !force->pair_match("hard/overlap", 1))
     error->all(FLERR, "Fix {} capture needs pair_style hard/overlap (a contact is an overlap "
                "left by its collisions)", style);

@@ -667,7 +667,7 @@ BridgeNetwork::Result BridgeNetwork::solve(int nowned, int nall, const double *i
   return res;
 }
 
-// s per bridge (0 unless centripetal, and for contacts): the rate at which a drift by dt
+// s per bridge (0 unless centripetal): the rate at which a drift by dt
 // with the relative velocity v_i - v_j changes the separation when its normal part is 0,
 // (sqrt(r^2 + |g_t|^2 dt^2) - r) / dt with g_t the orbital relative velocity's tangential part
 void BridgeNetwork::find_stretch(const double *v, double dt)

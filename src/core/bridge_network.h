@@ -75,7 +75,8 @@
    step and the particles then moved in straight lines, a pair turning at omega is pulled
    apart by r (omega dt)^2 / 2 per step, which a viscous bridge cannot undo: 1 + dt/(2 tau)
    times the continuous-time centrifugal separation omega^2 r tau. With the correction a
-   bridge (not a contact) resists the drift's change of separation instead of g_n alone:
+   bridge resists the drift's change of separation instead of g_n alone, and a contact
+   bounds it, g_n - s <= approach speed (a turning pair in contact stays in contact):
    lambda_n = c_n dt (g_n - s), s = (sqrt(r^2 + |g_t|^2 dt^2) - r)/dt, g_t the tangential
    part of v_i - v_j (no spins) before the solve. Only the right-hand side changes
    (B u* - s n); momentum, angular momentum and dissipation() stay exact.
@@ -186,9 +187,9 @@ class BridgeNetwork {
 
   const std::vector<Bridge> &bridges() const { return bridges_; }
 
-  // Centripetal correction (off by default; header comment): every bridge that is not a
-  // contact resists the change of separation of the next straight-line drift, g_n - s,
-  // s = (sqrt(r^2 + |g_t|^2 dt^2) - r)/dt from the velocities at the solve's start.
+  // Centripetal correction (off by default; header comment): every bridge resists the
+  // change of separation of the next straight-line drift, g_n - s, and every contact bounds
+  // it, s = (sqrt(r^2 + |g_t|^2 dt^2) - r)/dt from the velocities at the solve's start.
   void set_centripetal(bool on) { centripetal_ = on; }
   bool centripetal() const { return centripetal_; }
 

@@ -382,6 +382,9 @@ case("bridges: contacts maybe", bridges(CONST + " contacts maybe"), "contacts 'm
 case("bridges: centripetal 1", bridges(CONST + " centripetal 1"), "centripetal '1' is not 'yes' or 'no'")
 case("bridges: speculative on", bridges(CONST + " speculative on"), "speculative 'on' is not 'yes' or 'no'")
 case("bridges: forces 2", bridges(CONST + " forces 2"), "forces '2' is not 'yes' or 'no'")
+case("bridges: forces yes with fix binder/stokes integrating the group",
+     bridges(CONST + " forces yes", integrator="fix drag all binder/stokes tau 0.02"),
+     "forces yes: fix drag (binder/stokes) integrates 2 atoms of group all")
 case("bridges: unknown keyword", bridges(CONST + " capillary 1"), "Unknown fix binder/bridges keyword 'capillary'")
 case("bridges: keyword without value", bridges(CONST + " rupture"), "keyword 'rupture' needs a value")
 case("bridges: unknown law", bridges("law sticky tau 0.1"), "Unknown fix binder/bridges law 'sticky'")

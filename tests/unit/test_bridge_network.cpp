@@ -1433,6 +1433,41 @@ void centripetal_cluster_checks(int dim)
               "lambda_n/(c dt) = g_n - s: %.2e\n", dim, res.iterations, scale, worst);
 }
 
+// A contact with the correction: two touching discs turning about their centre (orbital
+// relative velocity g_t = omega r) and pushed together at g0. Held at g_n = 0 the drift
+// opens the pair by about r (omega dt)^2 / 2; held at g_n = s it closes the pair only by
+// what the drift's tangential part opens, and the pair stays touching to O(s^2 dt^2 / r).
+TEST(BridgeNetwork, CentripetalContactKeepsATurningPairTouching)
+{
+  const double dt = 1.0, omega = 0.05, g0 = 0.2;
+  double opened[2];
+  for (const bool centripetal : {false, true}) {
+    Particles P;
+    P.dim = 2;
+    P.add({-0.5, 0.0, 0.0}, 0.5, 1.0, 0.125);
+    P.add({0.5, 0.0, 0.0}, 0.5, 1.0, 0.125);
+    P.v = {0.5 * g0, -0.5 * omega, 0.0, -0.5 * g0, 0.5 * omega, 0.0};
+    const std::vector<Link> links{{0, 1, {0.0, 0.0, 0.0}, 0.0, 0.0}};
+    const std::vector<bool> contact{true};
+    BridgeNetwork net(2);
+    net.set_centripetal(centripetal);
+    build(net, P, links, nullptr, &contact);
+    SerialExchange ex;
+    const BridgeNetwork::Result res =
+        net.solve(2, 2, P.im.data(), P.iI.data(), P.v.data(), P.w.data(), dt, 1e-14, 20, ex);
+    EXPECT_EQ(res.held, 1);
+    const double dx = 1.0 + dt * (P.v[3] - P.v[0]), dy = dt * (P.v[4] - P.v[1]);
+    opened[centripetal] = std::hypot(dx, dy) - 1.0;
+    EXPECT_NEAR(P.momentum()[0], 0.0, 1e-16);
+    EXPECT_NEAR(P.v[1], -0.5 * omega, 1e-16);    // frictionless: the orbit is untouched
+    std::printf("[turning contact] centripetal %s: gap after the drift %.3e\n", centripetal ? "yes" : "no",
+                opened[centripetal]);
+  }
+  const double rw = omega * dt;
+  EXPECT_NEAR(opened[0], std::sqrt(1.0 + rw * rw) - 1.0, 1e-15);    // r (omega dt)^2 / 2 to leading order
+  EXPECT_LT(std::fabs(opened[1]), 1e-2 * opened[0]);
+}
+
 TEST(BridgeNetwork, CentripetalCluster2D)
 {
   centripetal_cluster_checks(2);
