@@ -715,7 +715,7 @@ void FixBinderBridges::bridge_step(bool at_setup)
     if (!res.settled && !warned_contacts) {
       warned_contacts = true;
       if (comm->me == 0)
-        error->warning(FLERR, "Fix {}: the contacts held at zero approach still changed after 20 "
+        error->warning(FLERR, "Fix {}: the held contacts still changed after 20 "
                        "active-set passes on step {} ({} held); warned once per run", style,
                        update->ntimestep, res.held);
     }

@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
 """Benchmark (a report, not a test): the cost of the bridge model. The Table 2 agglomerate
 (examples/agglomerate) with the paper's drag (-var binder rigid), with viscous bridges
-(-var binder bridges, the default contacts no) and with bridges and contacts (-var contacts
-yes), at St_def 0.018 and 0.18, 10 strain units each, one core, interleaved in one
+(-var binder bridges, the default contacts no), with bridges and contacts (-var contacts
+yes) and with bridges and speculative contacts (-var speculative yes), at St_def 0.018 and 0.18, 10 strain units each, one core, interleaved in one
 invocation; medians of the repeats' wall times (start-up included), time per strain unit,
 and the ratio to the paper's drag at each St_def.
 
@@ -21,11 +21,11 @@ from bench import LMP, PLUGIN, SOURCE, median_and_all, report_table, run  # noqa
 
 
 def deck(st, binder, strain):
-    """binder: rigid, bridges or bridges+contacts"""
-    model, _, contacts = binder.partition("+")
+    """binder: rigid, bridges, bridges+contacts or bridges+speculative"""
+    model, _, option = binder.partition("+")
     return [os.path.join(SOURCE, "examples", "agglomerate", "in.agglomerate"), "-var", "St", str(st),
             "-var", "strain", str(strain), "-var", "snaps", "1000000", "-var", "out", "bench",
-            "-var", "binder", model] + (["-var", "contacts", "yes"] if contacts else [])
+            "-var", "binder", model] + (["-var", option, "yes"] if option else [])
 
 
 def simulated_strain(out):
@@ -39,7 +39,8 @@ def main():
     ap.add_argument("--write-doc", default="")
     a = ap.parse_args()
     wd = tempfile.mkdtemp(prefix="wetagg-bench-bridges-")
-    cases = [(st, binder) for st in (0.018, 0.18) for binder in ("rigid", "bridges", "bridges+contacts")]
+    cases = [(st, binder) for st in (0.018, 0.18) for binder in ("rigid", "bridges", "bridges+contacts",
+                                                                     "bridges+speculative")]
     walls, strains = {}, {}
     for _ in range(a.repeats):
         for st, binder in cases:
