@@ -43,6 +43,8 @@ PairHardOverlap::PairHardOverlap(LAMMPS *lmp) :
 {
   comm_forward = wetagg::ContactSolver::COUPLING_SUMS;    // the most per atom: coupling sums (increments: 3)
   solver.set_warm_start(true);
+  // (exact: the same phases to the bit, fewer pairs looked at between them)
+  solver.set_skip_unmoved(true);
   single_enable = 0;
   restartinfo = 1;
   writedata = 1;    // 'Pair Coeffs' (I I e) or with 'write_data ... pair ij' 'PairIJ Coeffs'
@@ -574,6 +576,10 @@ void PairHardOverlap::unpack_forward_comm(int n, int first, double *buf)
         counts[wetagg::ContactSolver::COUPLING_SUMS * i + t] = buf[m++];
     } else {
       double *dst = comm_mode == COMM_EXTRAPOLATED ? dvy.data() : dv.data();
+      // a ghost whose owner's increments changed: its pairs here may have been pushed
+      if (comm_mode == COMM_INCREMENTS &&
+          (dst[3 * i] != buf[m] || dst[3 * i + 1] != buf[m + 1] || dst[3 * i + 2] != buf[m + 2]))
+        solver.mark_moved(i);
       dst[3 * i] = buf[m++];
       dst[3 * i + 1] = buf[m++];
       dst[3 * i + 2] = buf[m++];

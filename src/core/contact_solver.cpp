@@ -77,12 +77,24 @@ void ContactSolver::add_candidate(int i, int j, const double *n, double arm, dou
   candidates_.push_back(c);
 }
 
-bool ContactSolver::network_pushed(const double *const *v, const double *dv, double threshold) const
+// the particles of the pairs solved since activate() last looked (the phase just solved:
+// its impulses, warm start included, are the only changes to owned increments)
+void ContactSolver::mark_phase_particles()
 {
+  if (!skip_unmoved_) return;
+  for (std::size_t k = phase_start_; k < contacts_.size(); ++k) {
+    mark_moved(contacts_[k].i);
+    mark_moved(contacts_[k].j);
+  }
+}
+
+bool ContactSolver::network_pushed(const double *const *v, const double *dv, double threshold)
+{
+  mark_phase_particles();
   for (const Watch &w : current_)
-    if (w.network && relative_normal(w.i, w.j, w.n, v, dv) < -threshold) return true;
+    if (w.network && !unmoved(w.i, w.j) && relative_normal(w.i, w.j, w.n, v, dv) < -threshold) return true;
   for (const Contact &c : candidates_)
-    if (c.network && normal_velocity(c, v, dv) < -threshold) return true;
+    if (c.network && !unmoved(c.i, c.j) && normal_velocity(c, v, dv) < -threshold) return true;
   return false;
 }
 
@@ -90,6 +102,7 @@ int ContactSolver::activate(const double *const *v, const double *dv, double thr
                             bool whole_network)
 {
   apgd_end();
+  mark_phase_particles();
   const std::size_t solved = contacts_.size();
   std::vector<int> &joined = spare_;    // the new entries' indices, in the order they are made
   joined.clear();
@@ -111,6 +124,11 @@ int ContactSolver::activate(const double *const *v, const double *dv, double thr
   // reads the compact copies in current_; the records only of the pairs that join)
   std::size_t stay = 0;
   for (const Watch &w : current_) {
+    // (a network pair joins a whole-network phase whatever its velocity)
+    if (!(whole_network && w.network) && unmoved(w.i, w.j)) {
+      current_[stay++] = w;
+      continue;
+    }
     const double g = relative_normal(w.i, w.j, w.n, v, dv);
     if (joins(w.network, g)) {
       contacts_[w.entry].later = true;
@@ -122,7 +140,12 @@ int ContactSolver::activate(const double *const *v, const double *dv, double thr
   current_.resize(stay);
   std::size_t keep = 0;
   for (std::size_t q = 0; q < candidates_.size(); ++q) {
-    const double g = normal_velocity(candidates_[q], v, dv);
+    const Contact &c = candidates_[q];
+    if (!(whole_network && c.network) && unmoved(c.i, c.j)) {
+      candidates_[keep++] = c;
+      continue;
+    }
+    const double g = normal_velocity(c, v, dv);
     if (joins(candidates_[q].network, g))
       collide_again(candidates_[q], g);
     else
@@ -131,6 +154,8 @@ int ContactSolver::activate(const double *const *v, const double *dv, double thr
   candidates_.resize(keep);
   for (const int k : joined) current_.push_back(watch(contacts_[k], k));    // all above the others
   next_phase_ = solved;
+  forget_moved();
+  looked_ = true;
   return static_cast<int>(contacts_.size() - solved);
 }
 

@@ -66,6 +66,8 @@ class ContactSolver {
     candidates_.clear();
     phase_start_ = next_phase_ = 0;
     planar_ = true;
+    forget_moved();
+    looked_ = false;
   }
 
   // An overlapping pair that does not approach now but may be pushed into approach by
@@ -88,8 +90,26 @@ class ContactSolver {
   // collisions converges to, in a handful of phases instead of about a hundred. Call
   // network_pushed() first and pass its result, or'ed over all ranks, as whole_network.
   // Returns how many were added; the caller then solves again.
-  bool network_pushed(const double *const *v, const double *dv, double threshold) const;
+  bool network_pushed(const double *const *v, const double *dv, double threshold);
   int activate(const double *const *v, const double *dv, double threshold, bool whole_network = false);
+
+  // Optional (off by default): network_pushed() and activate() look only at the pairs with
+  // a particle whose increments changed since activate() last looked at them. The others
+  // keep the normal velocity they had then, when they neither joined a phase nor were left
+  // pushed (a converged phase leaves none of its pairs approaching beyond the threshold),
+  // so the answer is the same to the bit. The particles of the pairs solved since are
+  // marked here; a ghost whose increments a caller overwrites with its owner's (another
+  // rank's phase moved it) must be marked by that caller with mark_moved. The first
+  // activate() after clear() looks at every pair.
+  void set_skip_unmoved(bool on) { skip_unmoved_ = on; }
+  void mark_moved(int p)
+  {
+    if (static_cast<std::size_t>(p) >= moved_.size()) moved_.resize(p + 1, 0);
+    if (!moved_[p]) {
+      moved_[p] = 1;
+      marked_.push_back(p);
+    }
+  }
   // Starts the phase prepared by activate(). On several ranks, call it on every rank as
   // soon as any rank added a pair, so all ranks freeze the same earlier impulses.
   void begin_phase() { phase_start_ = next_phase_; }
@@ -218,6 +238,22 @@ class ContactSolver {
   template <int D> void advance(double restart_sum, double *dvx, double *dvy, int nowned);
   bool planar_ = true;              // every entry and candidate since clear() lies in xy
   std::vector<double> warm_u_;      // warm_start(): M^-1 J^T h
+  // set_skip_unmoved: the particles marked as moved since activate() last looked (moved_
+  // per particle, marked_ the list, to clear them), whether it looked in this step at all
+  void mark_phase_particles();
+  bool unmoved(int i, int j) const
+  {
+    return skip_unmoved_ && looked_ && !(static_cast<std::size_t>(i) < moved_.size() && moved_[i]) &&
+        !(static_cast<std::size_t>(j) < moved_.size() && moved_[j]);
+  }
+  void forget_moved()
+  {
+    for (const int p : marked_) moved_[p] = 0;
+    marked_.clear();
+  }
+  bool skip_unmoved_ = false, looked_ = false;
+  std::vector<char> moved_;
+  std::vector<int> marked_;
   double theta_ = 1.0;
   bool warm_ = false;
   bool hot_current_ = false;        // between apgd_begin and apgd_end: hot_ holds the impulses

@@ -61,12 +61,13 @@ struct Result {
 // phase a Jacobi sweep, then accelerated projected gradient with the residual checked every
 // 4 iterations until every target is met to tol * fastest; pairs pushed beyond that
 // collide again in a new phase, which 'warm' starts from the impulses of the one before.
-Result resolve(const State &s, double tol, bool warm)
+Result resolve(const State &s, double tol, bool warm, bool skip_unmoved = false)
 {
   std::vector<double> x(s.x);
   for (int q = 0; q < 3 * s.n(); ++q) x[q] += s.v[q] * s.dt;
   ContactSolver solver;
   solver.set_warm_start(warm);
+  solver.set_skip_unmoved(skip_unmoved);
   add_overlapping_pairs(solver, s.n(), x.data(), s.v.data(), s.m, s.wet, s.dp, 0.5, true);
   const int n = s.n();
   std::vector<double> sums, dv(3 * n, 0.0), dvy(3 * n, 0.0), inv(n);
@@ -119,6 +120,24 @@ double momentum(const State &s, const std::vector<double> &v, int k)
 }
 
 }    // namespace
+
+// Looking only at the pairs whose particles moved since the last look (set_skip_unmoved,
+// which the pair style uses) changes nothing: the same phases, iterations and velocities to
+// the bit, at the decks' tolerance and near round-off (one rank, no ghosts to mark)
+TEST(WarmStart, SkippingUnmovedPairsChangesNoBit)
+{
+  const State s = read_state(WETAGG_TEST_DATA_DIR "/agglomerate_state.txt");
+  ASSERT_GT(s.n(), 500) << "tests/unit/data/agglomerate_state.txt missing or short";
+  for (const double tol : {1e-4, 1e-11}) {
+    const Result all = resolve(s, tol, true, false), skip = resolve(s, tol, true, true);
+    EXPECT_EQ(all.phases, skip.phases);
+    EXPECT_EQ(all.iterations, skip.iterations);
+    EXPECT_EQ(all.v, skip.v);
+    EXPECT_GT(all.phases, 3);
+    std::printf("[skip unmoved] tol %g: %d phases, %d iterations, velocities identical: %s\n", tol, skip.phases,
+                skip.iterations, all.v == skip.v ? "yes" : "no");
+  }
+}
 
 TEST(WarmStart, RecordedAgglomerateStateSameAnswerFewerIterations)
 {
