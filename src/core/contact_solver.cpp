@@ -122,34 +122,33 @@ int ContactSolver::activate(const double *const *v, const double *dv, double thr
   // only the newest entry of a pair speaks for it: current_ lists those, ascending, so the
   // pairs that collide again are appended in the order of their earlier entries (the scan
   // reads the compact copies in current_; the records only of the pairs that join)
+  // (the entries that stay close up in place, copied only once one before them has left)
   std::size_t stay = 0;
-  for (const Watch &w : current_) {
+  for (std::size_t q = 0; q < current_.size(); ++q) {
+    const Watch &w = current_[q];
     // (a network pair joins a whole-network phase whatever its velocity)
-    if (!(whole_network && w.network) && unmoved(w.i, w.j)) {
-      current_[stay++] = w;
-      continue;
-    }
-    const double g = relative_normal(w.i, w.j, w.n, v, dv);
-    if (joins(w.network, g)) {
+    const bool look = (whole_network && w.network) || !unmoved(w.i, w.j);
+    const double g = look ? relative_normal(w.i, w.j, w.n, v, dv) : 0.0;
+    if (look && joins(w.network, g)) {
       contacts_[w.entry].later = true;
       collide_again(contacts_[w.entry], g);
     } else {
-      current_[stay++] = w;
+      if (stay != q) current_[stay] = w;
+      ++stay;
     }
   }
   current_.resize(stay);
   std::size_t keep = 0;
   for (std::size_t q = 0; q < candidates_.size(); ++q) {
     const Contact &c = candidates_[q];
-    if (!(whole_network && c.network) && unmoved(c.i, c.j)) {
-      candidates_[keep++] = c;
-      continue;
+    const bool look = (whole_network && c.network) || !unmoved(c.i, c.j);
+    const double g = look ? normal_velocity(c, v, dv) : 0.0;
+    if (look && joins(c.network, g)) {
+      collide_again(c, g);
+    } else {
+      if (keep != q) candidates_[keep] = c;
+      ++keep;
     }
-    const double g = normal_velocity(c, v, dv);
-    if (joins(candidates_[q].network, g))
-      collide_again(candidates_[q], g);
-    else
-      candidates_[keep++] = candidates_[q];
   }
   candidates_.resize(keep);
   for (const int k : joined) current_.push_back(watch(contacts_[k], k));    // all above the others
