@@ -16,8 +16,7 @@ time steps as ||u_dt - u_ref|| / ||u_ref||.
    The response then depends on dt at first order (session 13: 25 %, 15 % and 7 % at 36,
    18 and 9; the same at a 10 times larger kick, so it is not the geometry's change).
    Asserted: the difference shrinks with every halving of dt (the scheme converges);
-   reported: its size, also with the bridges' tangential part off, with contacts yes and
-   with separate 1.
+   reported: its size.
 3. Touching lattice with speculative contacts (fix binder/bridges speculative yes: the
    e = 0 collisions between bridged disks are resolved in the bridge solve, on the
    velocities of the coming drift, which can close a gap but not overlap a pair). Asserted:
@@ -92,11 +91,10 @@ print(f"REPORT: touching lattice, deformation rms {size / math.sqrt(317):.3e} d:
 c.check(touching[36] > touching[18] > touching[9],
         f"touching lattice: the time-step difference shrinks with each halving of dt "
         f"({touching[36]:.3f}, {touching[18]:.3f}, {touching[9]:.3f})")
-for name, extra in (("tangential no", {"tangential": "no"}), ("contacts yes", {"contacts": "yes"}),
-                    ("separate 1", {"separate": 1.0})):
-    d, size = differences(extra)
-    print(f"REPORT: touching lattice, {name}, deformation rms {size / math.sqrt(317):.3e} d: "
-          + ", ".join(f"dt/tau {dt}: {x:.4f}" for dt, x in d.items()))
+# (session 13 also reported tangential no, contacts yes and separate 1 here; their numbers
+# are in doc/validation.md, and the runs were dropped to keep the test within its time
+# under the sanitizers: `-var tangential no`, `-var contacts yes` or `-var separate 1` of
+# examples/agglomerate/in.kick reproduce them)
 
 speculative, size = differences({"speculative": "yes"})
 print(f"REPORT: touching lattice, speculative yes, deformation rms {size / math.sqrt(317):.3e} d: "
