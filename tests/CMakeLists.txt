@@ -68,6 +68,7 @@ wetagg_python_test(deck_agglomerate_fixes deck/test_agglomerate_fixes.py deck 60
 wetagg_python_test(deck_recenter_flow deck/test_recenter_flow.py deck 600)
 wetagg_python_test(deck_bridges deck/test_bridges.py deck 300)
 wetagg_python_test(deck_bridge_kick deck/test_bridge_kick.py deck 900)
+wetagg_python_test(deck_agglomerate_load deck/test_agglomerate_load.py deck 600)
 wetagg_python_test(deck_fragments deck/test_fragments.py deck 300)
 wetagg_python_test(deck_neighbor_shear deck/test_neighbor_shear.py deck 600)
 wetagg_python_test(deck_rank_invariance deck/test_rank_invariance.py deck 1800)
