@@ -51,6 +51,20 @@ constexpr int SYNC_WIDTH = 9;      // x, v, omega changes forwarded to the ghost
 constexpr int SOLVE_WIDTH = 6;     // the network solve's impulses / velocity changes
 constexpr int NRESTART = 8;        // global restart values
 
+// surface gap between atoms i and j (j the image to use), negative where they overlap
+double surface_gap(const Atom *atom, int i, int j)
+{
+  double **x = atom->x;
+  const double d[3] = {x[j][0] - x[i][0], x[j][1] - x[i][1], x[j][2] - x[i][2]};
+  return std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]) - atom->radius[i] - atom->radius[j];
+}
+
+// moment of inertia over m R^2: a disc in 2D (as fix nve/sphere disc), a sphere in 3D
+double inertia_factor(int dimension)
+{
+  return dimension == 2 ? 0.5 : 0.4;
+}
+
 // Calls visit(holder, other) once for each pair of the newton-off list that 'accept's and
 // whose centres are closer than the sum of radii plus 'extra' (closer or equal with
 // 'or_equal'): each pair with a ghost is also listed by the ghost's owner, so only the
@@ -134,26 +148,25 @@ FixBinderBridges::FixBinderBridges(LAMMPS *lmp, int narg, char **arg) :
       iarg += wetagg::parse_capture(lmp, style, narg, arg, iarg, capture) - 2;
       continue;
     }
-    const bool known = strcmp(key, "tau") == 0 || strcmp(key, "viscosity") == 0 ||
-        strcmp(key, "hmin") == 0 || strcmp(key, "tangential") == 0 || strcmp(key, "contacts") == 0 ||
-        strcmp(key, "centripetal") == 0 || strcmp(key, "speculative") == 0 || strcmp(key, "forces") == 0 ||
-        strcmp(key, "rupture") == 0 ||
+    // the keywords that take yes or no, and the flag each sets
+    const std::pair<const char *, bool *> switches[] = {{"tangential", &tangential}, {"contacts", &contacts},
+                                                         {"centripetal", &centripetal},
+                                                         {"speculative", &speculative}, {"forces", &forces}};
+    bool *flag = nullptr;
+    for (const auto &[name, target] : switches)
+      if (strcmp(key, name) == 0) flag = target;
+    const bool known = flag || strcmp(key, "tau") == 0 || strcmp(key, "viscosity") == 0 ||
+        strcmp(key, "hmin") == 0 || strcmp(key, "rupture") == 0 ||
         strcmp(key, "form") == 0 || strcmp(key, "tolerance") == 0 || strcmp(key, "iterations") == 0;
     if (!known)
       error->all(FLERR, "Unknown fix {} keyword '{}' (expected tau, viscosity, hmin, tangential, "
                  "contacts, centripetal, speculative, forces, rupture, form, capture, tolerance or iterations)", style, key);
     if (iarg + 2 > narg) error->all(FLERR, "Fix {} keyword '{}' needs a value", style, key);
     const char *val = arg[iarg + 1];
-    if (strcmp(key, "tangential") == 0 || strcmp(key, "contacts") == 0 || strcmp(key, "centripetal") == 0 ||
-        strcmp(key, "speculative") == 0 || strcmp(key, "forces") == 0) {
+    if (flag) {
       if (strcmp(val, "yes") != 0 && strcmp(val, "no") != 0)
         error->all(FLERR, "Fix {} {} '{}' is not 'yes' or 'no'", style, key, val);
-      bool &flag = strcmp(key, "tangential") == 0 ? tangential
-          : strcmp(key, "contacts") == 0          ? contacts
-          : strcmp(key, "centripetal") == 0       ? centripetal
-          : strcmp(key, "speculative") == 0       ? speculative
-                                                  : forces;
-      flag = strcmp(val, "yes") == 0;
+      *flag = strcmp(val, "yes") == 0;
     } else if (strcmp(key, "rupture") == 0) {
       if (strcmp(val, "none") == 0) {
         rupture = -1.0;
@@ -251,25 +264,21 @@ void FixBinderBridges::init()
     error->all(FLERR, "Fix {} group {} is empty", style, group->names[igroup]);
   // a rigid body's integrator sets its atoms' velocities from the body's motion, which
   // would silently undo the bridges' impulses (fix rigid is in the RIGID package)
+  // forces yes takes dt f/m into the solve and out again for velocity Verlet to add back;
+  // fix binder/stokes integrates its group with its own drag step instead
   for (int f = 0; f < modify->nfix; ++f) {
     const Fix *other = modify->fix[f];
-    if (!other->rigid_flag) continue;
+    const bool stokes = forces && strcmp(other->style, "binder/stokes") == 0;
+    if (!other->rigid_flag && !stokes) continue;
     const int both = wetagg::atoms_in_both(lmp, groupbit, other->groupbit);
+    if (both && stokes)
+      error->all(FLERR, "Fix {} forces yes: fix {} (binder/stokes) integrates {} atoms of group {}; "
+                 "forces yes needs a velocity-Verlet integrator such as fix nve/sphere", style,
+                 other->id, both, group->names[igroup]);
     if (both)
       error->all(FLERR, "Fix {}: fix {} ({}) integrates {} atoms of group {} as rigid bodies; "
                  "bridged atoms must move freely (fix nve/sphere or fix binder/stokes)", style,
                  other->id, other->style, both, group->names[igroup]);
-  }
-  // forces yes takes dt f/m into the solve and out again for velocity Verlet to add back;
-  // fix binder/stokes integrates its group with its own drag step instead
-  for (int f = 0; f < modify->nfix && forces; ++f) {
-    const Fix *other = modify->fix[f];
-    if (strcmp(other->style, "binder/stokes") != 0) continue;
-    const int both = wetagg::atoms_in_both(lmp, groupbit, other->groupbit);
-    if (both)
-      error->all(FLERR, "Fix {} forces yes: fix {} (binder/stokes) integrates {} atoms of group {}; "
-                 "forces yes needs a velocity-Verlet integrator such as fix nve/sphere", style,
-                 other->id, both, group->names[igroup]);
   }
   if (capture.on() && !force->pair_match("hard/overlap", 1))
     error->all(FLERR, "Fix {} capture needs pair_style hard/overlap (a contact is an overlap "
@@ -512,8 +521,6 @@ void FixBinderBridges::remove_bridge(int i, int slot)
 
 void FixBinderBridges::update_topology(int &nrupt, int &nform)
 {
-  double **x = atom->x;
-  const double *radius = atom->radius;
   const int *mask = atom->mask;
   const tagint *tag = atom->tag;
   const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
@@ -537,8 +544,7 @@ void FixBinderBridges::update_topology(int &nrupt, int &nform)
         remove_bridge(i, k);    // partner left the group
         continue;
       }
-      const double d[3] = {x[j][0] - x[i][0], x[j][1] - x[i][1], x[j][2] - x[i][2]};
-      const double gap = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]) - radius[i] - radius[j];
+      const double gap = surface_gap(atom, i, j);
       if (rupture >= 0.0 && gap > rupture) {
         remove_bridge(i, k);
         ++nrupt;
@@ -621,7 +627,7 @@ void FixBinderBridges::force_kick(double sign, bool at_setup)
   const double *radius = atom->radius, *rmass = atom->rmass;
   const int *mask = atom->mask;
   const int nlocal = atom->nlocal, dims = domain->dimension;
-  const double inertia = dims == 2 ? 0.5 : 0.4;    // disc, sphere
+  const double inertia = inertia_factor(dims);
   const double h = sign * (at_setup ? 0.5 : 1.0) * update->dt;
   for (int i = 0; i < nlocal; ++i) {
     if (!(mask[i] & groupbit)) continue;
@@ -658,8 +664,7 @@ void FixBinderBridges::bridge_step(bool at_setup)
     network.clear();
     for (const Held &h : held) {
       const int i = h.i, j = h.j;
-      const double d[3] = {x[j][0] - x[i][0], x[j][1] - x[i][1], x[j][2] - x[i][2]};
-      const double gap = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]) - radius[i] - radius[j];
+      const double gap = surface_gap(atom, i, j);
       wetagg::BridgeCoefficients c = law == LAW_CONSTANT
           ? wetagg::constant_bridge_law(rmass[i], rmass[j], tau)
           : wetagg::lubrication_bridge_law(radius[i], radius[j], gap, viscosity, hmin);
@@ -676,14 +681,11 @@ void FixBinderBridges::bridge_step(bool at_setup)
                    update->ntimestep, err.what());
       }
     }
-    for (const Touch &t : touches) {
-      const double d[3] = {x[t.j][0] - x[t.i][0], x[t.j][1] - x[t.i][1], x[t.j][2] - x[t.i][2]};
-      const double gap = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]) - radius[t.i] - radius[t.j];
-      // (a wet-dry pair of contacts yes is an overlap: approach 0)
+    // (a wet-dry pair of contacts yes is an overlap: approach 0)
+    for (const Touch &t : touches)
       network.add(t.i, t.j, x[t.i], x[t.j], radius[t.i], radius[t.j], 0.0, 0.0, nullptr, true,
-                  closing_speed(gap));
-    }
-    const double inertia = domain->dimension == 2 ? 0.5 : 0.4;    // disc, sphere
+                  closing_speed(surface_gap(atom, t.i, t.j)));
+    const double inertia = inertia_factor(domain->dimension);
     inv_mass.resize(nall);
     inv_inertia.resize(nall);
     for (int i = 0; i < nall; ++i) {

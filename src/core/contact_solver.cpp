@@ -77,8 +77,8 @@ void ContactSolver::add_candidate(int i, int j, const double *n, double arm, dou
   candidates_.push_back(c);
 }
 
-// the particles of the pairs solved since activate() last looked (the phase just solved:
-// its impulses, warm start included, are the only changes to owned increments)
+// the particles of the phase begin_phase() starts: its impulses, warm start included, are
+// the only changes to owned increments before activate() looks again
 void ContactSolver::mark_phase_particles()
 {
   if (!skip_unmoved_) return;
@@ -88,9 +88,8 @@ void ContactSolver::mark_phase_particles()
   }
 }
 
-bool ContactSolver::network_pushed(const double *const *v, const double *dv, double threshold)
+bool ContactSolver::network_pushed(const double *const *v, const double *dv, double threshold) const
 {
-  mark_phase_particles();
   for (const Watch &w : current_)
     if (w.network && !unmoved(w.i, w.j) && relative_normal(w.i, w.j, w.n, v, dv) < -threshold) return true;
   for (const Contact &c : candidates_)
@@ -102,7 +101,6 @@ int ContactSolver::activate(const double *const *v, const double *dv, double thr
                             bool whole_network)
 {
   apgd_end();
-  mark_phase_particles();
   const std::size_t solved = contacts_.size();
   std::vector<int> &joined = spare_;    // the new entries' indices, in the order they are made
   joined.clear();

@@ -90,15 +90,15 @@ class ContactSolver {
   // collisions converges to, in a handful of phases instead of about a hundred. Call
   // network_pushed() first and pass its result, or'ed over all ranks, as whole_network.
   // Returns how many were added; the caller then solves again.
-  bool network_pushed(const double *const *v, const double *dv, double threshold);
+  bool network_pushed(const double *const *v, const double *dv, double threshold) const;
   int activate(const double *const *v, const double *dv, double threshold, bool whole_network = false);
 
   // Optional (off by default): network_pushed() and activate() look only at the pairs with
   // a particle whose increments changed since activate() last looked at them. The others
   // keep the normal velocity they had then, when they neither joined a phase nor were left
   // pushed (a converged phase leaves none of its pairs approaching beyond the threshold),
-  // so the answer is the same to the bit. The particles of the pairs solved since are
-  // marked here; a ghost whose increments a caller overwrites with its owner's (another
+  // so the answer is the same to the bit. begin_phase() marks the particles of the phase it
+  // starts (the only owned increments its solve and warm start change); a ghost whose increments a caller overwrites with its owner's (another
   // rank's phase moved it) must be marked by that caller with mark_moved. The first
   // activate() after clear() looks at every pair.
   void set_skip_unmoved(bool on) { skip_unmoved_ = on; }
@@ -112,7 +112,11 @@ class ContactSolver {
   }
   // Starts the phase prepared by activate(). On several ranks, call it on every rank as
   // soon as any rank added a pair, so all ranks freeze the same earlier impulses.
-  void begin_phase() { phase_start_ = next_phase_; }
+  void begin_phase()
+  {
+    phase_start_ = next_phase_;
+    mark_phase_particles();
+  }
   std::vector<Contact> &contacts()
   {
     apgd_end();

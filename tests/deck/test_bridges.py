@@ -681,19 +681,23 @@ run 1
 # them: the A-B impulse does no viscous work. With 'contacts no' A-B is left approaching
 # (the creep of doc/fix_binder_bridges.rst). The processor boundary (x = 0, 2 ranks)
 # separates A from B. Momentum -1 either way.
-def contacts_deck(flag, nprocs, dry=False):
-    """the row of three disks; dry: A is not in the fix's group (section 10)"""
+def row_of_discs(xs, nprocs):
+    """unit discs (d = m = 1) at x = xs on the x axis of a 12 x 12 box; on 2 ranks the
+    processor boundary is x = 0 (sections 9, 10, 12, 13)"""
     layout = "processors 2 1 1\n" if nprocs == 2 else ""
-    opt = "" if flag is None else f" contacts {flag}"
-    group = "group wet id 2 3\n" if dry else ""
+    atoms = "".join(f"create_atoms 1 single {x} 0.0 0.0 units box\n" for x in xs)
     return head(extra=layout) + f"""region box block -6 6 -6 6 -0.5 0.5 units box
 create_box 1 box
-create_atoms 1 single -0.5 0.0 0.0 units box
-create_atoms 1 single 0.45 0.0 0.0 units box
-create_atoms 1 single 1.5 0.0 0.0 units box
-set group all diameter 1.0
+{atoms}set group all diameter 1.0
 set group all mass 1.0
-set atom 3 vx -1.0
+"""
+
+
+def contacts_deck(flag, nprocs, dry=False):
+    """the row of three disks; dry: A is not in the fix's group (section 10)"""
+    opt = "" if flag is None else f" contacts {flag}"
+    group = "group wet id 2 3\n" if dry else ""
+    return row_of_discs((-0.5, 0.45, 1.5), nprocs) + f"""set atom 3 vx -1.0
 {group}{tail()}
 fix br {"wet" if dry else "all"} binder/bridges law constant tau 0.05 form 0.06 tolerance 1e-13{opt}
 timestep 0.01
@@ -799,14 +803,7 @@ for flag, lo, hi in (("no", 0.9 * 19, 1.1 * 19), ("yes", 0.9, 1.1)):
 # touching, no further, and a bridge forms there. Either way the pair ends moving together
 # at -0.5 (momentum -1). The processor boundary (x = 0) separates A from B on 2 ranks.
 def closing_pair(flag, nprocs):
-    layout = "processors 2 1 1\n" if nprocs == 2 else ""
-    deck = head(extra=layout) + f"""region box block -6 6 -6 6 -0.5 0.5 units box
-create_box 1 box
-create_atoms 1 single -0.5 0.0 0.0 units box
-create_atoms 1 single 0.83 0.0 0.0 units box
-set group all diameter 1.0
-set group all mass 1.0
-set atom 2 vx -1.0
+    deck = row_of_discs((-0.5, 0.83), nprocs) + f"""set atom 2 vx -1.0
 {tail()}
 fix br all binder/bridges law constant tau 0.05 form 0.001 tolerance 1e-13 speculative {flag}
 timestep 0.1
@@ -847,14 +844,7 @@ for flag, nprocs in (("no", 1), ("yes", 1), ("yes", 2)):
 # at F/c (1 + dt/tau) = 37 F/c. 1 and 2 ranks (the discs on different ranks).
 def pulled_pair(flag, nprocs):
     tau, dt, F = 0.01, 0.36, 0.01
-    layout = "processors 2 1 1\n" if nprocs == 2 else ""
-    deck = head(extra=layout) + f"""region box block -6 6 -6 6 -0.5 0.5 units box
-create_box 1 box
-create_atoms 1 single -0.5 0.0 0.0 units box
-create_atoms 1 single 0.5 0.0 0.0 units box
-set group all diameter 1.0
-set group all mass 1.0
-group one id 1
+    deck = row_of_discs((-0.5, 0.5), nprocs) + f"""group one id 1
 group two id 2
 {tail()}
 fix pull1 one addforce {-F!r} 0.0 0.0
