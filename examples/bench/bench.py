@@ -2,7 +2,9 @@
 """Benchmark (a report, not a test): the paper's granular phase, 10,000 disks at nu = 0.65,
 e = 0.5, sheared for 100 strain units with pair_style hard/overlap (f = 0.02), against
 stock LAMMPS soft spheres (pair gran/hooke) tuned to the same restitution and a 2 %
-maximum overlap, in the same invocation, one core each.
+maximum overlap, in the same invocation, one core each. The hard run is timed twice,
+interleaved: with the Table 1 deck's neighbor defaults (LAMMPS's rebuild check) and with
+fix neighbor/shear, a 0.5 d skin and bins of the list cutoff (same physics, fewer rebuilds).
 
   python3 examples/bench/bench.py [--repeats 3] [--gran-warmup 30] [--gran-strain 5]
                                   [--write-doc doc/performance.md]
@@ -78,12 +80,20 @@ def loop_steps(out):
     return sum(int(m.group(1)) for m in re.finditer(r"^Loop time of \S+ on \d+ procs for (\d+) steps", out, re.M))
 
 
-def hard_run(wd, strain, final):
+# the hard run's neighbor settings: the Table 1 deck's defaults (LAMMPS's own rebuild check,
+# which rebuilds every step in shear, skin 0.3 d, LAMMPS's bins of half the list cutoff), and
+# the fastest measured in doc/performance.md ("Neighbor lists in shear"): fix neighbor/shear,
+# skin 0.5 d, bins of the list cutoff. The physics is the same; the pairs come in another order.
+NEIGHBOR = {"hard": [], "tuned": ["-var", "rebuild", "shear", "-var", "skin", "0.5", "-var", "bins", "1.5"]}
+
+
+def hard_run(wd, strain, final, setting="hard"):
     ld = math.sqrt(N * math.pi / 4 / NU)
     wall, out = run([LMP, "-in", os.path.join(SOURCE, "examples", "hopkins-louge", "in.hopkins-louge"),
                      "-log", "none", "-var", "plugin", PLUGIN, "-var", "nu", str(NU), "-var", "e", str(E),
                      "-var", "Ld", f"{ld:.6f}", "-var", "f", str(F), "-var", "strain", str(strain),
-                     "-var", "out", "hard", "-var", "save", "1" if final else "0", "-var", "final", "steady.data"], wd)
+                     "-var", "out", setting, "-var", "save", "1" if final else "0", "-var", "final", "steady.data",
+                     *NEIGHBOR[setting]], wd)
     steps = loop_steps(out)
     coll = 0.0
     # collisions per step of each chunk times that chunk's steps
@@ -117,13 +127,19 @@ def main():
     a = ap.parse_args()
     os.makedirs(a.workdir, exist_ok=True)
 
-    hard = [hard_run(a.workdir, a.strain, k == 0) for k in range(a.repeats)]
+    hard, tuned = [], []
+    for k in range(a.repeats):    # interleaved, so that a drift of the machine's speed hits both
+        hard.append(hard_run(a.workdir, a.strain, k == 0))
+        tuned.append(hard_run(a.workdir, a.strain, False, "tuned"))
     walls = [h[0] for h in hard]
+    twalls = [h[0] for h in tuned]
     steps, coll = hard[0][1], hard[0][2]
     temps = hard[0][3]
     tail = temps[len(temps) // 5:]
     T = statistics.mean(tail)
     hard_stress, _ = mean_stresses(os.path.join(a.workdir, "hard.stress.dat"), discard=min(20.0, a.strain / 5))
+    tuned_stress, _ = mean_stresses(os.path.join(a.workdir, "tuned.stress.dat"), discard=min(20.0, a.strain / 5))
+    tsteps = tuned[0][1]
 
     zeta = -math.log(E) / math.sqrt(math.pi ** 2 + math.log(E) ** 2)
     phi = math.exp(-zeta / math.sqrt(1 - zeta ** 2) * math.atan(math.sqrt(1 - zeta ** 2) / zeta))
@@ -154,32 +170,43 @@ def main():
     halves = window_halves(os.path.join(a.workdir, "gran.stress.dat"))
 
     hard_wall = statistics.median(walls)
+    tuned_wall = statistics.median(twalls)
     per_strain_hard = hard_wall / a.strain
+    per_strain_tuned = tuned_wall / a.strain
     per_strain_gran = gran_wall / a.gran_strain
+    paired = statistics.median(w / t for w, t in zip(walls, twalls))
     rows = [
-        "| | hard/overlap (WETAGG) | gran/hooke (stock) |",
-        "|---|---|---|",
-        f"| strain simulated | {a.strain:g} | {a.gran_strain:g} |",
+        "| | hard/overlap (WETAGG), deck defaults | hard/overlap, fix neighbor/shear | gran/hooke (stock) |",
+        "|---|---|---|---|",
+        f"| strain simulated | {a.strain:g} | {a.strain:g} | {a.gran_strain:g} |",
         f"| wall time, median of {a.repeats} (s) | {hard_wall:.2f} ({', '.join('%.2f' % w for w in walls)}) | "
+        f"{tuned_wall:.2f} ({', '.join('%.2f' % w for w in twalls)}) | "
         f"{gran_wall:.2f} ({', '.join('%.2f' % g[0] for g in gran)}) |",
-        f"| steps | {steps} | {gran_steps} |",
-        f"| steps per unit strain | {steps / a.strain:.0f} | {gran_steps / a.gran_strain:.0f} |",
-        f"| collisions (impulses) | {coll:.3g} | - |",
-        f"| particle-steps per second | {N * steps / hard_wall:.3g} | {N * gran_steps / gran_wall:.3g} |",
-        f"| wall time per unit strain (s) | {per_strain_hard:.4f} | {per_strain_gran:.4f} |",
-        f"| speed ratio per unit strain | {per_strain_gran / per_strain_hard:.1f} x | 1 |",
+        f"| steps | {steps} | {tsteps} | {gran_steps} |",
+        f"| steps per unit strain | {steps / a.strain:.0f} | {tsteps / a.strain:.0f} | {gran_steps / a.gran_strain:.0f} |",
+        f"| collisions (impulses) | {coll:.3g} | {tuned[0][2]:.3g} | - |",
+        f"| particle-steps per second | {N * steps / hard_wall:.3g} | {N * tsteps / tuned_wall:.3g} | "
+        f"{N * gran_steps / gran_wall:.3g} |",
+        f"| wall time per unit strain (s) | {per_strain_hard:.4f} | {per_strain_tuned:.4f} | {per_strain_gran:.4f} |",
+        f"| speed ratio per unit strain | {per_strain_gran / per_strain_hard:.1f} x | "
+        f"{per_strain_gran / per_strain_tuned:.1f} x | 1 |",
     ]
+    best = max(per_strain_gran / per_strain_hard, per_strain_gran / per_strain_tuned)
     params = (f"Steady granular temperature of the hard run T = {T:.4f} (shear rate 1, d = m = 1), "
               f"v_ref = {vref:.4f}; soft spheres: zeta = {zeta:.4f}, kn = {kn:.4g}, gamma_n = {gn:.4g}, "
               f"t_c = {tc:.4g}, dt = {dt:.4g}.")
-    stress = ["| stress / (rho_p d^2 rate^2) | hard/overlap | gran/hooke | gran/hooke, halves of its window |",
-              "|---|---|---|---|"]
-    for name, (m1, e1), (m2, e2), (h1, h2) in zip(NAMES, hard_stress, gran_stress, halves):
-        stress.append(f"| {name} | {m1:.3f} +- {e1:.3f} | {m2:.3f} +- {e2:.3f} | {h1:.3f} / {h2:.3f} |")
+    stress = ["| stress / (rho_p d^2 rate^2) | hard/overlap, deck defaults | hard/overlap, fix neighbor/shear "
+              "| gran/hooke | gran/hooke, halves of its window |",
+              "|---|---|---|---|---|"]
+    for name, (m1, e1), (mt, et), (m2, e2), (h1, h2) in zip(NAMES, hard_stress, tuned_stress, gran_stress, halves):
+        stress.append(f"| {name} | {m1:.3f} +- {e1:.3f} | {mt:.3f} +- {et:.3f} | {m2:.3f} +- {e2:.3f} | "
+                      f"{h1:.3f} / {h2:.3f} |")
     targets = [f"- 100-strain run under 10 s on one core: {'met' if hard_wall < 10 else 'MISSED'} "
                f"({hard_wall:.2f} s median; the paper needed about 3 CPU hours on a MIPS R8000)",
                f"- at least 30 x faster per unit strain than gran/hooke in its steady state: "
-               f"{'met' if per_strain_gran / per_strain_hard >= 30 else 'MISSED'} ({per_strain_gran / per_strain_hard:.1f} x)"]
+               f"{'met' if best >= 30 else 'MISSED'} ({per_strain_gran / per_strain_hard:.1f} x with the deck's "
+               f"defaults, {per_strain_gran / per_strain_tuned:.1f} x with fix neighbor/shear; the two hard runs' "
+               f"paired ratio {paired:.2f})"]
     report = "\n".join(rows + ["", params, "", *stress, "",
                                f"Hard-disk stresses over strain 20-{a.strain:g}; soft-sphere stresses over its "
                                f"{a.gran_strain:g} timed strain units (4 blocks), after {a.gran_warmup:g} untimed "

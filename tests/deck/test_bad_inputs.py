@@ -179,6 +179,13 @@ def table2(**variables):
         return "".join(f"variable {k} index {v}\n" for k, v in settings.items()) + fh.read()
 
 
+def table1(**variables):
+    """The shipped Table 1 deck, small and short, with its index variables set first."""
+    settings = dict({"strain": 0.2, "Ld": 20}, **variables)
+    with open(os.path.join(SOURCE, "examples", "hopkins-louge", "in.hopkins-louge")) as fh:
+        return "".join(f"variable {k} index {v}\n" for k, v in settings.items()) + fh.read()
+
+
 def case(name, deck, needles, **options):
     CASES.append((name, deck, [needles] if isinstance(needles, str) else list(needles), options))
 
@@ -194,6 +201,9 @@ case("wetagg with an argument", PREAMBLE + "wetagg 1\n", "takes no arguments, go
 case("Table 2 deck: unknown binder", table2(binder="glue"), "binder glue is not rigid, bridges or both")
 case("Table 2 deck: unknown bridge law", table2(binder="bridges", law="capillary"),
      "law capillary is not constant or lubrication")
+
+case("Table 1 deck: negative bin size", table1(bins=-1), "bins -1 must be 0 (the LAMMPS default) or positive")
+case("Table 1 deck: unknown rebuild rule", table1(rebuild="never"), "rebuild never is not every or shear")
 
 # --- pair_style hard/overlap: settings, coefficients, init_style --------------------------
 case("pair_style with a stray argument", pair("pair_style hard/overlap 2.5\npair_coeff * * 0.5"),
@@ -468,6 +478,7 @@ assert sum(1 for n, *_ in CASES if n.endswith(", again on 2 ranks")) == len(ON_T
 # ------------------------------------------------------------------------------------------
 CONTROLS = [
     ("Table 2 deck, bridges with the lubrication law", table2(binder="bridges", law="lubrication", rupture=0.3)),
+    ("Table 1 deck, fix neighbor/shear with bins of the list cutoff", table1(rebuild="shear", skin=0.5, bins=1.5)),
     ("pair_coeff from the shipped potential file",
      pair("pair_style hard/overlap\npair_coeff * * wetagg_table2.restitution granular agglomerate\n"
           "set type 1 diameter 1.0", ntypes=2)),
