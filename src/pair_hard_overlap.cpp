@@ -37,7 +37,7 @@ using namespace LAMMPS_NS;
 enum { NCOLL = 0, NFRESH, OVERLAP_SUM, NSWEEPS, NUNCONVERGED, NDEEP, DEEPEST, NEXTRA };
 
 PairHardOverlap::PairHardOverlap(LAMMPS *lmp) :
-    Pair(lmp), restitution(nullptr), drag_groupbits(0), rule(RULE_CONTACT), max_sweeps(100), tolerance(1e-6), comm_mode(COMM_COUNTS),
+    Pair(lmp), restitution(nullptr), drag_groupbits(0), rule(RULE_CONTACT), chains(false), max_sweeps(100), tolerance(1e-6), comm_mode(COMM_COUNTS),
     sweeps_done(0), unconverged_steps(0), cascades(0), last_solve_step(-1), activation(1e-9), separation(0.0),
     whole_network(true), max_overlap(0.5), faults(lmp)
 {
@@ -97,10 +97,10 @@ void PairHardOverlap::settings(int narg, char **arg)
     const bool known = strcmp(arg[iarg], "sweeps") == 0 || strcmp(arg[iarg], "rule") == 0 ||
         strcmp(arg[iarg], "tolerance") == 0 || strcmp(arg[iarg], "separate") == 0 ||
         strcmp(arg[iarg], "network") == 0 || strcmp(arg[iarg], "maxoverlap") == 0 ||
-        strcmp(arg[iarg], "warm") == 0;
+        strcmp(arg[iarg], "warm") == 0 || strcmp(arg[iarg], "chains") == 0;
     if (!known)
-      error->all(FLERR, "Unknown pair style hard/overlap keyword '{}' (expected rule, sweeps, "
-                 "tolerance, separate, network, maxoverlap or warm)", arg[iarg]);
+      error->all(FLERR, "Unknown pair style hard/overlap keyword '{}' (expected rule, chains, "
+                 "sweeps, tolerance, separate, network, maxoverlap or warm)", arg[iarg]);
     if (iarg + 2 > narg)
       error->all(FLERR, "Pair style hard/overlap keyword '{}' needs a value", arg[iarg]);
     if (strcmp(arg[iarg], "sweeps") == 0) {
@@ -109,6 +109,8 @@ void PairHardOverlap::settings(int narg, char **arg)
         error->all(FLERR, "Pair style hard/overlap sweeps {} must be at least 1", arg[iarg + 1]);
     } else if (strcmp(arg[iarg], "rule") == 0) {
       rule = first_of(arg[iarg], arg[iarg + 1], "contact", "overlap") ? RULE_CONTACT : RULE_OVERLAP;
+    } else if (strcmp(arg[iarg], "chains") == 0) {
+      chains = first_of(arg[iarg], arg[iarg + 1], "yes", "no");
     } else if (strcmp(arg[iarg], "tolerance") == 0) {
       tolerance = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
       if (!(tolerance > 0.0 && tolerance < 1.0))
@@ -130,6 +132,9 @@ void PairHardOverlap::settings(int narg, char **arg)
     }
     iarg += 2;
   }
+  if (chains && rule == RULE_OVERLAP)
+    error->all(FLERR, "Pair style hard/overlap chains yes needs rule contact (rule overlap "
+               "never moves particles, so no collision is brought about within a step)");
 }
 
 void PairHardOverlap::set_coeff(int ilo, int ihi, int jlo, int jhi, double e)
@@ -268,6 +273,17 @@ double PairHardOverlap::init_one(int i, int j)
   return maxrad[i] + maxrad[j];
 }
 
+// Fills c for the pair (i, j) from positions and velocities; whether the two overlap.
+static bool overlapping(int i, int j, double **x, double **v, const double *radius, wetagg::PairContact &c)
+{
+  c.contact = radius[i] + radius[j];
+  for (int k = 0; k < 3; ++k) c.delta[k] = x[i][k] - x[j][k];
+  c.rsq = c.delta[0] * c.delta[0] + c.delta[1] * c.delta[1] + c.delta[2] * c.delta[2];
+  if (c.rsq >= c.contact * c.contact || c.rsq == 0.0) return false;
+  for (int k = 0; k < 3; ++k) c.dv[k] = v[i][k] - v[j][k];
+  return true;
+}
+
 void PairHardOverlap::compute(int eflag, int vflag)
 {
   ev_init(eflag, vflag);
@@ -276,8 +292,6 @@ void PairHardOverlap::compute(int eflag, int vflag)
   double **x = atom->x;
   double **v = atom->v;
   const double *radius = atom->radius;
-  const double *rmass = atom->rmass;
-  const int *type = atom->type;
   const int nlocal = atom->nlocal;
   const int nall = nlocal + atom->nghost;
   const double dt = update->dt;
@@ -299,30 +313,11 @@ void PairHardOverlap::compute(int eflag, int vflag)
     const int *jlist = firstneigh[i];
     for (int jj = 0; jj < numneigh[i]; ++jj) {
       const int j = jlist[jj] & NEIGHMASK;
-      c.contact = radius[i] + radius[j];
-      for (int k = 0; k < 3; ++k) c.delta[k] = x[i][k] - x[j][k];
-      c.rsq = c.delta[0] * c.delta[0] + c.delta[1] * c.delta[1] + c.delta[2] * c.delta[2];
-      if (c.rsq >= c.contact * c.contact || c.rsq == 0.0) continue;
-      for (int k = 0; k < 3; ++k) c.dv[k] = v[i][k] - v[j][k];
+      if (!overlapping(i, j, x, v, radius, c)) continue;
       const double r = sqrt(c.rsq);
       faults.note_overlap((c.contact - r) / c.contact, atom->tag[i], atom->tag[j], x[i]);
       const wetagg::ContactTiming timing = wetagg::contact_timing(c, dt);
-      // rule contact: a fresh collision acts with the normal and centre distance of the
-      // moment of contact; rule overlap (Hopkins & Louge as published): at the overlap
-      // a binder-held particle is not in free flight, so its collision acts at the
-      // current positions (which also keeps the angular momentum of such pairs exact)
-      const bool free_flight = !(drag_groupbits & (atom->mask[i] | atom->mask[j]));
-      const double e = restitution[type[i]][type[j]];
-      bool added;
-      if (rule == RULE_CONTACT && timing.fresh && free_flight) {
-        added = solver.add(i, j, timing.normal, c.contact, timing.since, c.dv, rmass[i], rmass[j], e);
-      } else {
-        const double n[3] = {c.delta[0] / r, c.delta[1] / r, c.delta[2] / r};
-        const bool network = whole_network && e == 0.0 && (drag_groupbits & atom->mask[i]) &&
-            (drag_groupbits & atom->mask[j]);
-        added = solver.add(i, j, n, r, 0.0, c.dv, rmass[i], rmass[j], e, network);
-        if (!added) solver.add_candidate(i, j, n, r, rmass[i], rmass[j], e, network);
-      }
+      const bool added = add_pair(i, j, c, r, timing, true);
       if (!added) continue;
       // a pair with a ghost is seen on two ranks (or from both periodic images): each
       // sighting counts one half
@@ -330,13 +325,132 @@ void PairHardOverlap::compute(int eflag, int vflag)
     }
   }
 
+  double fastest = 0.0;
+  if (chains) pressed.assign(nlocal, 0);
+  bool converged = solve_step(nlocal, nall, fastest);
+  apply_solution(nlocal);
+  // chains yes: collisions that the corrections of fresh collisions brought about later in
+  // the same step (a disk bounced off one partner runs into another), in further rounds
+  for (int round = 0; chains && round < MAX_CHAIN_ROUNDS; ++round) {
+    if (!next_chain_round(nlocal, fastest)) break;
+    double round_fastest = 0.0;
+    converged = solve_step(nlocal, nall, round_fastest) && converged;
+    fastest = MAX(fastest, round_fastest);
+    apply_solution(nlocal);
+  }
+  faults.end_step("hard/overlap", max_overlap, converged, fastest, sweeps_done);
+
+  if (separation > 0.0) separate_binder_pairs(nlocal);
+
+
+  pvector[NCOLL] = last_step.collisions;
+  pvector[NFRESH] = last_step.fresh;
+  pvector[OVERLAP_SUM] = last_step.overlap_sum;
+  // summed over ranks by compute pair, so only rank 0 reports the (global) counts
+  pvector[NSWEEPS] = comm->me == 0 ? sweeps_done : 0.0;
+  report_run_counts();
+  pvector[DEEPEST] = comm->me == 0 ? faults.last_deepest : 0.0;
+  last_solve_step = update->ntimestep;
+}
+
+// Adds an overlapping pair to the solver as a collision if it approaches, else (if
+// 'candidate') as a pair that the step's collisions may push into approach.
+bool PairHardOverlap::add_pair(int i, int j, const wetagg::PairContact &c, double r,
+                               const wetagg::ContactTiming &timing, bool candidate)
+{
+  const int *type = atom->type;
+  const double *rmass = atom->rmass;
+  // rule contact: a fresh collision acts with the normal and centre distance of the
+  // moment of contact; rule overlap (Hopkins & Louge as published): at the overlap
+  // a binder-held particle is not in free flight, so its collision acts at the
+  // current positions (which also keeps the angular momentum of such pairs exact)
+  const bool free_flight = !(drag_groupbits & (atom->mask[i] | atom->mask[j]));
+  const double e = restitution[type[i]][type[j]];
+  if (rule == RULE_CONTACT && timing.fresh && free_flight)
+    return solver.add(i, j, timing.normal, c.contact, timing.since, c.dv, rmass[i], rmass[j], e);
+  const double n[3] = {c.delta[0] / r, c.delta[1] / r, c.delta[2] / r};
+  const bool network = whole_network && e == 0.0 && (drag_groupbits & atom->mask[i]) &&
+      (drag_groupbits & atom->mask[j]);
+  const bool added = solver.add(i, j, n, r, 0.0, c.dv, rmass[i], rmass[j], e, network);
+  if (!added && candidate) solver.add_candidate(i, j, n, r, rmass[i], rmass[j], e, network);
+  return added;
+}
+
+// chains yes, between two rounds of a step: a particle that a fresh collision of the round
+// moved on from contact may now overlap a partner it met after that bounce. Every such
+// pair that approaches (beyond the activation threshold) collides in the next round, timed
+// within the window since the particle's bounce; every other overlapping pair is a
+// candidate, as in the first round. Ghosts get the owners' new positions, velocities and
+// windows first. Returns whether any rank added a collision.
+bool PairHardOverlap::next_chain_round(int nlocal, double fastest)
+{
+  const int nall = nlocal + atom->nghost;
+  chain_window.assign(nall, 0.0);
+  for (const auto &ct : solver.contacts())
+    if (ct.impulse > 0.0 && ct.since <= 0.0) {
+      if (ct.i < nlocal) pressed[ct.i] = 1;
+      if (ct.j < nlocal) pressed[ct.j] = 1;
+    }
+  for (const auto &ct : solver.contacts()) {
+    if (ct.impulse <= 0.0 || ct.since <= 0.0) continue;
+    for (const int end : {ct.i, ct.j})
+      if (end < nlocal && !pressed[end] && inv_mass[end] > 0.0)
+        chain_window[end] = MAX(chain_window[end], ct.since);
+  }
+  comm->forward_comm();
+  comm_mode = COMM_WINDOW;
+  wetagg::compat::forward_comm(comm, this);
+
+  double **x = atom->x;
+  double **v = atom->v;
+  const double *radius = atom->radius;
+  const double threshold = MAX(activation, tolerance) * fastest;
+  solver.clear();
+  int added_local = 0;
+  wetagg::PairContact c;
+  for (int ii = 0; ii < list->inum; ++ii) {
+    const int i = list->ilist[ii];
+    const int *jlist = list->firstneigh[i];
+    for (int jj = 0; jj < list->numneigh[i]; ++jj) {
+      const int j = jlist[jj] & NEIGHMASK;
+      if (!overlapping(i, j, x, v, radius, c)) continue;
+      const double r = sqrt(c.rsq);
+      const double window = MAX(chain_window[i], chain_window[j]);
+      const double gn = (c.delta[0] * c.dv[0] + c.delta[1] * c.dv[1] + c.delta[2] * c.dv[2]) / r;
+      if (window <= 0.0 || gn >= -threshold) {
+        // not brought about by this round: a candidate only
+        const double n[3] = {c.delta[0] / r, c.delta[1] / r, c.delta[2] / r};
+        const double e = restitution[atom->type[i]][atom->type[j]];
+        const bool network = whole_network && e == 0.0 && (drag_groupbits & atom->mask[i]) &&
+            (drag_groupbits & atom->mask[j]);
+        solver.add_candidate(i, j, n, r, atom->rmass[i], atom->rmass[j], e, network);
+        continue;
+      }
+      const wetagg::ContactTiming timing = wetagg::contact_timing(c, window);
+      if (!add_pair(i, j, c, r, timing, true)) continue;
+      ++added_local;
+      last_step.add_collision(true, (c.contact - r) / c.contact, j < nlocal ? 1.0 : 0.5);
+    }
+  }
+  int added = 0;
+  MPI_Allreduce(&added_local, &added, 1, MPI_INT, MPI_MAX, world);
+  return added != 0;
+}
+
+// Steps 2 and 3 of compute(): solves the pairs added to the solver, phase after phase, into
+// the velocity increments dv; fastest is the step's largest approach speed.
+bool PairHardOverlap::solve_step(int nlocal, int nall, double &fastest)
+{
+  double **v = atom->v;
+  const double *rmass = atom->rmass;
   // 2. solve; then overlapping pairs that those collisions pushed into approach collide
   // in turn (later in the same step), and so on until none is left: an impact on an
   // agglomerate travels through its contacts before the next drift
   inv_mass.resize(nall);
   for (int i = 0; i < nall; ++i) inv_mass[i] = 1.0 / rmass[i];
   dv.assign(3 * static_cast<size_t>(nall), 0.0);
-  double fastest_local = solver.largest_approach(), fastest = 0.0;
+  double fastest_local = solver.largest_approach();
+  fastest = 0.0;
   MPI_Allreduce(&fastest_local, &fastest, 1, MPI_DOUBLE, MPI_MAX, world);
   sweeps_done = 0;
   bool converged = true;
@@ -373,8 +487,18 @@ void PairHardOverlap::compute(int eflag, int vflag)
     if (k >= 0)
       faults.note_unconverged(miss, atom->tag[solver.contacts()[k].i], atom->tag[solver.contacts()[k].j]);
   }
-  faults.end_step("hard/overlap", max_overlap, converged, fastest, sweeps_done);
+  return converged;
+}
 
+// Adds the solved increments to the owned atoms' velocities and, for rule contact, moves the
+// particles of fresh collisions on from contact (step 4); tallies the collisional stress
+// (step 5) of the contacts solved.
+void PairHardOverlap::apply_solution(int nlocal)
+{
+  double **x = atom->x;
+  double **v = atom->v;
+  const int nall = nlocal + atom->nghost;
+  const double dt = update->dt;
   for (int i = 0; i < nlocal; ++i)
     for (int k = 0; k < 3; ++k) v[i][k] += dv[3 * i + k];
 
@@ -388,12 +512,13 @@ void PairHardOverlap::compute(int eflag, int vflag)
       for (int i = 0; i < nall; ++i)
         if (mask[i] & drag_groupbits) inv_mass[i] = 0.0;
     }
+    // chains: a particle pressed in an earlier round of the step stays where it is
+    for (int i = 0; i < nlocal && chains; ++i)
+      if (pressed[i]) inv_mass[i] = 0.0;
     solver.displacements(dx.data(), inv_mass.data(), nlocal);
     for (int i = 0; i < nlocal; ++i)
       for (int k = 0; k < 3; ++k) x[i][k] += dx[3 * i + k];
   }
-
-  if (separation > 0.0) separate_binder_pairs(nlocal);
 
   // 5. collisional stress: each impulse spread over the step acts as a force P n / dt
   // between centres 'arm' apart
@@ -403,15 +528,6 @@ void PairHardOverlap::compute(int eflag, int vflag)
       ev_tally(ct.i, ct.j, nlocal, 0, 0.0, 0.0, ct.impulse / (ct.arm * dt), ct.arm * ct.n[0],
                ct.arm * ct.n[1], ct.arm * ct.n[2]);
     }
-
-  pvector[NCOLL] = last_step.collisions;
-  pvector[NFRESH] = last_step.fresh;
-  pvector[OVERLAP_SUM] = last_step.overlap_sum;
-  // summed over ranks by compute pair, so only rank 0 reports the (global) counts
-  pvector[NSWEEPS] = comm->me == 0 ? sweeps_done : 0.0;
-  report_run_counts();
-  pvector[DEEPEST] = comm->me == 0 ? faults.last_deepest : 0.0;
-  last_solve_step = update->ntimestep;
 }
 
 // The setup pass of a run that starts at the step of the last solve (the next run in the
@@ -557,6 +673,8 @@ int PairHardOverlap::pack_forward_comm(int n, int *list, double *buf, int /*pbc_
     if (comm_mode == COMM_COUNTS) {
       for (int t = 0; t < wetagg::ContactSolver::COUPLING_SUMS; ++t)
         buf[m++] = counts[wetagg::ContactSolver::COUPLING_SUMS * j + t];
+    } else if (comm_mode == COMM_WINDOW) {
+      buf[m++] = chain_window[j];
     } else {
       const double *src = comm_mode == COMM_EXTRAPOLATED ? dvy.data() : dv.data();
       buf[m++] = src[3 * j];
@@ -574,6 +692,8 @@ void PairHardOverlap::unpack_forward_comm(int n, int first, double *buf)
     if (comm_mode == COMM_COUNTS) {
       for (int t = 0; t < wetagg::ContactSolver::COUPLING_SUMS; ++t)
         counts[wetagg::ContactSolver::COUPLING_SUMS * i + t] = buf[m++];
+    } else if (comm_mode == COMM_WINDOW) {
+      chain_window[i] = buf[m++];
     } else {
       double *dst = comm_mode == COMM_EXTRAPOLATED ? dvy.data() : dv.data();
       // a ghost whose owner's increments changed: its pairs here may have been pushed

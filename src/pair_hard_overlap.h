@@ -13,6 +13,7 @@ PairStyle(hard/overlap,PairHardOverlap);
 #define LMP_PAIR_HARD_OVERLAP_H
 
 #include "core/contact_solver.h"
+#include "core/hard_collision.h"
 #include "core/overlap_stats.h"
 #include "fault_watch.h"
 #include "pair.h"
@@ -48,9 +49,13 @@ class PairHardOverlap : public Pair {
   int drag_groupbits;               // groups of fix binder/stokes (no free-flight correction)
   std::vector<double> maxrad;       // largest radius of each type, for the cutoffs
   enum { RULE_CONTACT, RULE_OVERLAP } rule;    // where a fresh collision acts
+  bool chains;                      // collisions brought about within a step collide in it
+  static constexpr int MAX_CHAIN_ROUNDS = 20;
+  std::vector<double> chain_window; // per owned+ghost atom: time since its bounce (chains)
+  std::vector<char> pressed;        // owned atoms held by a persistent contact this step
   int max_sweeps;                   // limit of solver sweeps per step
   double tolerance;                 // relative violation of the restitution targets accepted
-  enum { COMM_COUNTS, COMM_INCREMENTS, COMM_EXTRAPOLATED } comm_mode;
+  enum { COMM_COUNTS, COMM_INCREMENTS, COMM_EXTRAPOLATED, COMM_WINDOW } comm_mode;
   int sweeps_done;                  // in the last step
   bigint unconverged_steps;         // steps that hit max_sweeps
   bigint cascades;                  // rounds of collisions caused by other collisions
@@ -77,6 +82,11 @@ class PairHardOverlap : public Pair {
                 "the phase loop's flags share one int");
   void warm_start(int nlocal, int flags);
   bool solve_contacts(int nlocal, int nall, double accept, bool phase_ghosts);
+  bool solve_step(int nlocal, int nall, double &fastest);
+  void apply_solution(int nlocal);
+  bool add_pair(int i, int j, const wetagg::PairContact &c, double r, const wetagg::ContactTiming &timing,
+                bool candidate);
+  bool next_chain_round(int nlocal, double fastest);
   bool first_of(const char *keyword, const char *value, const char *first, const char *second);
   void separate_binder_pairs(int nlocal);
   void set_coeff(int ilo, int ihi, int jlo, int jhi, double e);

@@ -206,6 +206,10 @@ case("Table 1 deck: negative bin size", table1(bins=-1), "bins -1 must be 0 (the
 case("Table 1 deck: unknown rebuild rule", table1(rebuild="never"), "rebuild never is not every or shear")
 
 # --- pair_style hard/overlap: settings, coefficients, init_style --------------------------
+case("pair_style chains with rule overlap", pair("pair_style hard/overlap rule overlap chains yes\npair_coeff * * 0.5"),
+     "chains yes needs rule contact")
+case("pair_style chains without yes or no", pair("pair_style hard/overlap chains 1\npair_coeff * * 0.5"),
+     "chains '1' is not 'yes' or 'no'")
 case("pair_style with a stray argument", pair("pair_style hard/overlap 2.5\npair_coeff * * 0.5"),
      "Unknown pair style hard/overlap keyword '2.5'")
 case("pair_style keyword without value", pair("pair_style hard/overlap sweeps\npair_coeff * * 0.5"),
@@ -490,6 +494,8 @@ CONTROLS = [
                  "fix drag wet binder/stokes tau 0.02", run="run 6")),
     ("recenter/shear in a Lees-Edwards box", cluster(box="prism", deform=SHEAR, extra="fix c all recenter/shear")),
     ("fix neighbor/shear", sheared_gas("fix nb all neighbor/shear\nrun 1")),
+    ("pair_style hard/overlap chains yes in a sheared gas",
+     sheared_gas("pair_style hard/overlap chains yes\npair_coeff * * 0.9\nrun 5")),
     ("fix binder/bridges", bridges(CONST)),
     ("compute fragments", fragments("frag all fragments br")),
 ]
