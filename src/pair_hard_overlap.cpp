@@ -338,6 +338,7 @@ void PairHardOverlap::compute(int eflag, int vflag)
     fastest = MAX(fastest, round_fastest);
     apply_solution(nlocal);
   }
+  if (!converged) ++unconverged_steps;    // once per step, whichever of its rounds missed
   faults.end_step("hard/overlap", max_overlap, converged, fastest, sweeps_done);
 
   if (separation > 0.0) separate_binder_pairs(nlocal);
@@ -481,7 +482,6 @@ bool PairHardOverlap::solve_step(int nlocal, int nall, double &fastest)
     ++cascades;
   }
   if (!converged) {
-    ++unconverged_steps;
     double miss = 0.0;
     const int k = solver.worst_contact(v, dv.data(), miss);
     if (k >= 0)
