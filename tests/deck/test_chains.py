@@ -2,7 +2,8 @@
 in the same step collides in that step. Three equal disks on a line, e = 1: A moving at 1
 strikes B, which then strikes C, both within one step. The exact (event-driven) outcome
 after the step is known in closed form; with chains no, C is still at rest and B overlaps
-it. 1 and 2 ranks (the chain B -> C crosses the processor boundary), newton on and off."""
+it. 1 and 2 ranks (the chain B -> C crosses the processor boundary), newton on and off, and
+the same line of spheres in 3D."""
 import os
 import sys
 
@@ -20,16 +21,17 @@ T2 = T1 + GAP_BC
 EXACT = {1: (XA + T1, 0.0), 2: (XB + (T2 - T1), 0.0), 3: (XC + (DT - T2), 1.0)}
 
 
-def chain_run(chains, nprocs, newton):
+def chain_run(chains, nprocs, newton, dim=2):
+    zlo, zhi = (-0.5, 0.5) if dim == 2 else (-5, 5)
     deck = f"""{PREAMBLE}
 units lj
-dimension 2
+dimension {dim}
 atom_style sphere
 boundary p p p
 newton {newton}
 comm_modify vel yes
 processors {'2 1 1' if nprocs == 2 else '1 1 1'}
-region box block -6 10 -5 5 -0.5 0.5 units box
+region box block -6 10 -5 5 {zlo} {zhi} units box
 create_box 1 box
 create_atoms 1 single {XA} 0 0 units box
 create_atoms 1 single {XB} 0 0 units box
@@ -44,7 +46,7 @@ pair_coeff * * 1.0
 neighbor 1.0 bin
 neigh_modify delay 0 every 1 check yes
 fix move all nve
-fix 2d all enforce2d
+{'fix 2d all enforce2d' if dim == 2 else ''}
 timestep {DT}
 compute coll all pair hard/overlap
 thermo_style custom step c_coll[1] c_coll[2]
@@ -56,16 +58,15 @@ write_dump all custom final.dump id x vx vy modify sort id format float %20.15g
     return read_dump(os.path.join(wd, "final.dump"))[1]
 
 
-for nprocs in (1, 2):
-    for newton in ("on", "off"):
-        tag = f"{nprocs} rank(s), newton {newton}"
-        got = chain_run("yes", nprocs, newton)
-        worst = max(max(abs(got[i][0] - x), abs(got[i][1] - v), abs(got[i][2]))
-                    for i, (x, v) in EXACT.items())
-        c.check(worst < 1e-12, f"chains yes, {tag}: positions and velocities after the step "
-                               f"equal the event-driven outcome (largest difference {worst:.2e})")
-        plain = chain_run("no", nprocs, newton)
-        c.check(abs(plain[3][1]) < 1e-15 and abs(plain[2][1] - 1.0) < 1e-12,
-                f"chains no, {tag}: C still at rest ({plain[3][1]:g}) and B moving at "
-                f"{plain[2][1]:g} into it: the chain is left to the next step")
+for nprocs, newton, dim in [(1, "on", 2), (1, "off", 2), (2, "on", 2), (2, "off", 2), (1, "on", 3), (2, "off", 3)]:
+    tag = f"{dim}D, {nprocs} rank(s), newton {newton}"
+    got = chain_run("yes", nprocs, newton, dim)
+    worst = max(max(abs(got[i][0] - x), abs(got[i][1] - v), abs(got[i][2]))
+                for i, (x, v) in EXACT.items())
+    c.check(worst < 1e-12, f"chains yes, {tag}: positions and velocities after the step "
+                           f"equal the event-driven outcome (largest difference {worst:.2e})")
+    plain = chain_run("no", nprocs, newton, dim)
+    c.check(abs(plain[3][1]) < 1e-15 and abs(plain[2][1] - 1.0) < 1e-12,
+            f"chains no, {tag}: C still at rest ({plain[3][1]:g}) and B moving at "
+            f"{plain[2][1]:g} into it: the chain is left to the next step")
 c.finish()
