@@ -317,8 +317,7 @@ void PairHardOverlap::compute(int eflag, int vflag)
       const double r = sqrt(c.rsq);
       faults.note_overlap((c.contact - r) / c.contact, atom->tag[i], atom->tag[j], x[i]);
       const wetagg::ContactTiming timing = wetagg::contact_timing(c, dt);
-      const bool added = add_pair(i, j, c, r, timing, true);
-      if (!added) continue;
+      if (!add_pair(i, j, c, r, timing)) continue;
       // a pair with a ghost is seen on two ranks (or from both periodic images): each
       // sighting counts one half
       last_step.add_collision(timing.fresh, (c.contact - r) / c.contact, j < nlocal ? 1.0 : 0.5);
@@ -343,7 +342,6 @@ void PairHardOverlap::compute(int eflag, int vflag)
 
   if (separation > 0.0) separate_binder_pairs(nlocal);
 
-
   pvector[NCOLL] = last_step.collisions;
   pvector[NFRESH] = last_step.fresh;
   pvector[OVERLAP_SUM] = last_step.overlap_sum;
@@ -354,26 +352,33 @@ void PairHardOverlap::compute(int eflag, int vflag)
   last_solve_step = update->ntimestep;
 }
 
-// Adds an overlapping pair to the solver as a collision if it approaches, else (if
-// 'candidate') as a pair that the step's collisions may push into approach.
+// Adds an overlapping pair to the solver: as a collision if it approaches, else as a pair
+// that the step's collisions may push into approach.
 bool PairHardOverlap::add_pair(int i, int j, const wetagg::PairContact &c, double r,
-                               const wetagg::ContactTiming &timing, bool candidate)
+                               const wetagg::ContactTiming &timing)
 {
-  const int *type = atom->type;
-  const double *rmass = atom->rmass;
   // rule contact: a fresh collision acts with the normal and centre distance of the
   // moment of contact; rule overlap (Hopkins & Louge as published): at the overlap
   // a binder-held particle is not in free flight, so its collision acts at the
   // current positions (which also keeps the angular momentum of such pairs exact)
   const bool free_flight = !(drag_groupbits & (atom->mask[i] | atom->mask[j]));
-  const double e = restitution[type[i]][type[j]];
   if (rule == RULE_CONTACT && timing.fresh && free_flight)
-    return solver.add(i, j, timing.normal, c.contact, timing.since, c.dv, rmass[i], rmass[j], e);
+    return solver.add(i, j, timing.normal, c.contact, timing.since, c.dv, atom->rmass[i], atom->rmass[j],
+                      restitution[atom->type[i]][atom->type[j]]);
+  return add_at_overlap(i, j, c, r, true);
+}
+
+// The pair at its overlapped positions: a collision if 'collide' and it approaches, else a
+// candidate.
+bool PairHardOverlap::add_at_overlap(int i, int j, const wetagg::PairContact &c, double r, bool collide)
+{
+  const double *rmass = atom->rmass;
+  const double e = restitution[atom->type[i]][atom->type[j]];
   const double n[3] = {c.delta[0] / r, c.delta[1] / r, c.delta[2] / r};
   const bool network = whole_network && e == 0.0 && (drag_groupbits & atom->mask[i]) &&
       (drag_groupbits & atom->mask[j]);
-  const bool added = solver.add(i, j, n, r, 0.0, c.dv, rmass[i], rmass[j], e, network);
-  if (!added && candidate) solver.add_candidate(i, j, n, r, rmass[i], rmass[j], e, network);
+  const bool added = collide && solver.add(i, j, n, r, 0.0, c.dv, rmass[i], rmass[j], e, network);
+  if (!added) solver.add_candidate(i, j, n, r, rmass[i], rmass[j], e, network);
   return added;
 }
 
@@ -419,16 +424,10 @@ bool PairHardOverlap::next_chain_round(int nlocal, double fastest)
       const double window = MAX(chain_window[i], chain_window[j]);
       const double gn = (c.delta[0] * c.dv[0] + c.delta[1] * c.dv[1] + c.delta[2] * c.dv[2]) / r;
       if (window <= 0.0 || gn >= -threshold) {
-        // not brought about by this round: a candidate only
-        const double n[3] = {c.delta[0] / r, c.delta[1] / r, c.delta[2] / r};
-        const double e = restitution[atom->type[i]][atom->type[j]];
-        const bool network = whole_network && e == 0.0 && (drag_groupbits & atom->mask[i]) &&
-            (drag_groupbits & atom->mask[j]);
-        solver.add_candidate(i, j, n, r, atom->rmass[i], atom->rmass[j], e, network);
+        add_at_overlap(i, j, c, r, false);    // not brought about by this round
         continue;
       }
-      const wetagg::ContactTiming timing = wetagg::contact_timing(c, window);
-      if (!add_pair(i, j, c, r, timing, true)) continue;
+      if (!add_pair(i, j, c, r, wetagg::contact_timing(c, window))) continue;
       ++added_local;
       last_step.add_collision(true, (c.contact - r) / c.contact, j < nlocal ? 1.0 : 0.5);
     }

@@ -84,8 +84,8 @@ class PairHardOverlap : public Pair {
   bool solve_contacts(int nlocal, int nall, double accept, bool phase_ghosts);
   bool solve_step(int nlocal, int nall, double &fastest);
   void apply_solution(int nlocal);
-  bool add_pair(int i, int j, const wetagg::PairContact &c, double r, const wetagg::ContactTiming &timing,
-                bool candidate);
+  bool add_pair(int i, int j, const wetagg::PairContact &c, double r, const wetagg::ContactTiming &timing);
+  bool add_at_overlap(int i, int j, const wetagg::PairContact &c, double r, bool collide);
   bool next_chain_round(int nlocal, double fastest);
   bool first_of(const char *keyword, const char *value, const char *first, const char *second);
   void separate_binder_pairs(int nlocal);

@@ -118,6 +118,18 @@ wetagg
 """
 
 
+def deck_start(dim=2, newton="on"):
+    """The first lines of a hard-disk (or sphere) deck: the plugin, units, a periodic box's
+    settings and ghost velocities, which pair_style hard/overlap needs."""
+    return f"""{PREAMBLE}
+units lj
+dimension {dim}
+atom_style sphere
+boundary p p p
+newton {newton}
+comm_modify vel yes"""
+
+
 def gas_deck(nx=20, ny=20, spacing=1.25, dim=2, newton="on", deform=True, temp=1.0, seed=8273,
              e="0.9", dt=0.01, extra_setup="", run="", data=None):
     """A small sheared (or resting) hard-disk/sphere gas on a lattice, or read from a
@@ -144,13 +156,7 @@ create_atoms 1 box
 set type 1 diameter 1.0
 set type 1 mass 1.0"""
         velocity = f"velocity all create {temp} {seed} dist gaussian mom yes\n{shear}"
-    return f"""{PREAMBLE}
-units lj
-dimension {dim}
-atom_style sphere
-boundary p p p
-newton {newton}
-comm_modify vel yes
+    return f"""{deck_start(dim, newton)}
 {build}
 pair_style hard/overlap
 pair_coeff * * {e}

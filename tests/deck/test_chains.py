@@ -8,7 +8,7 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-from wetagg_testlib import PREAMBLE, Checks, read_dump, run_ok  # noqa: E402
+from wetagg_testlib import Checks, deck_start, read_dump, run_ok  # noqa: E402
 
 c = Checks()
 DT = 1.0
@@ -23,13 +23,7 @@ EXACT = {1: (XA + T1, 0.0), 2: (XB + (T2 - T1), 0.0), 3: (XC + (DT - T2), 1.0)}
 
 def chain_run(chains, nprocs, newton, dim=2):
     zlo, zhi = (-0.5, 0.5) if dim == 2 else (-5, 5)
-    deck = f"""{PREAMBLE}
-units lj
-dimension {dim}
-atom_style sphere
-boundary p p p
-newton {newton}
-comm_modify vel yes
+    deck = f"""{deck_start(dim, newton)}
 processors {'2 1 1' if nprocs == 2 else '1 1 1'}
 region box block -6 10 -5 5 {zlo} {zhi} units box
 create_box 1 box
