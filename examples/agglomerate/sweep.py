@@ -11,9 +11,9 @@ The default grid is the paper's study: the experiments' ten St_def = 0.002 10^(k
 k = 0..9, to two significant digits (0.002, 0.0043, 0.0093, 0.02, 0.043, 0.093, 0.2, 0.43,
 0.93, 2) x d_a = 0.10, 0.15, 0.20, 0.25 (N = 10,000 fixed, so d_a/d_p = 10.98, 16.46,
 21.91, 27.34, as in the paper) x seeds 20011, 31337, 777, 100 strain units each: 120 runs,
-about 1 h 8 min of one core (the largest size takes 40 % of it), about 34 minutes on 2
-cores (the issue's 108 runs without St_def 2: 31 min 33 s measured in session 13; the
-cost model below comes from that run):
+about 1 h 1 min of one core (the largest size takes 40 % of it), about 30 minutes on 2
+cores (the issue's 108 runs without St_def 2: 28 min 27 s measured in session 16, 31 min
+33 s in session 13; the cost model below comes from session 16's run):
 
   python3 examples/agglomerate/sweep.py                  # output in run/sweep/
 
@@ -92,14 +92,14 @@ LOCK = ".sweep.lock"                          # held by the sweep running in DIR
 
 # Cost model for the ordering and the first time estimates, before any case has finished:
 # CPU seconds per strain unit on one core by d_a, measured on the development machine
-# (session 13: the mean CPU time per case of a full run of the paper's study, 108 cases
+# (session 16: the mean CPU time per case of a full run of the paper's study, 108 cases
 # of 100 strain units on 2 jobs at once, the St_def averaged over, less the start-up; St_def
 # changes it by about +-15 %, the size by a factor 4: the contact solve on the agglomerate's
 # network dominates and grows steeply with its size). Runs of 10 strain units are not a
 # guide: they gave 0.09 to 0.86, the start-up transient costing more at the largest size
 # and less at the smallest. Interpolated in log-log between sizes, plus the start-up. Only
 # ratios matter once a case of this invocation has finished (Progress.factor).
-COST_PER_STRAIN = {0.10: 0.136, 0.15: 0.230, 0.20: 0.413, 0.25: 0.573}
+COST_PER_STRAIN = {0.10: 0.120, 0.15: 0.221, 0.20: 0.361, 0.25: 0.504}
 COST_STARTUP = 0.3
 
 

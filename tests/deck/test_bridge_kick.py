@@ -28,6 +28,10 @@ time steps as ||u_dt - u_ref|| / ||u_ref||.
    drifts undamped: E - 1 at dt/tau 36 is 39 % above its value at 4.5 (reported). With
    'forces yes' and 'centripetal yes', asserted within 3 % at every dt/tau (session 14:
    1.0 %, 0.5 %, 0.2 %).
+5. The same flow with the lattice also pushed towards its centre (in.flow -var press 0.8), so
+   that the shear meets contacts under load, as the granular pressure loads them in the Table
+   2 deck; with forces, centripetal and speculative yes, asserted within 3 % at every dt/tau
+   (session 16: 0.35 % at 36).
 doc/validation.md ("Where the time-step dependence comes from") uses these numbers.
 
   python3 tests/deck/test_bridge_kick.py
@@ -117,7 +121,9 @@ def flow_elongation(extra, dt):
 
 
 for name, extra, bound in (("forces no", {}, None),
-                           ("forces yes, centripetal yes", {"forces": "yes", "centripetal": "yes"}, 0.03)):
+                           ("forces yes, centripetal yes", {"forces": "yes", "centripetal": "yes"}, 0.03),
+                           ("compressed (press 0.8), forces, centripetal and speculative yes",
+                            {"press": 0.8, "forces": "yes", "centripetal": "yes", "speculative": "yes"}, 0.03)):
     e1 = {dt: flow_elongation(extra, dt) - 1.0 for dt in STEPS}
     ref = e1[STEPS[-1]]
     rel = {dt: abs(e1[dt] - ref) / ref for dt in STEPS[:-1]}
