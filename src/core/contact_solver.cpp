@@ -74,6 +74,7 @@ void ContactSolver::add_candidate(int i, int j, const double *n, double arm, dou
   c.hint = 0.0;
   c.g0 = 0.0;
   planar_ = planar_ && c.n[2] == 0.0;
+  waiting_.push_back(watch(c, static_cast<int>(candidates_.size())));
   candidates_.push_back(c);
 }
 
@@ -92,8 +93,8 @@ bool ContactSolver::network_pushed(const double *const *v, const double *dv, dou
 {
   for (const Watch &w : current_)
     if (w.network && !unmoved(w.i, w.j) && relative_normal(w.i, w.j, w.n, v, dv) < -threshold) return true;
-  for (const Contact &c : candidates_)
-    if (c.network && !unmoved(c.i, c.j) && normal_velocity(c, v, dv) < -threshold) return true;
+  for (const Watch &w : waiting_)
+    if (w.network && !unmoved(w.i, w.j) && relative_normal(w.i, w.j, w.n, v, dv) < -threshold) return true;
   return false;
 }
 
@@ -104,7 +105,10 @@ int ContactSolver::activate(const double *const *v, const double *dv, double thr
   const std::size_t solved = contacts_.size();
   std::vector<int> &joined = spare_;    // the new entries' indices, in the order they are made
   joined.clear();
-  auto collide_again = [&](Contact c, double g) {
+  // (push_back copies a record of contacts_ itself correctly, also where it reallocates)
+  auto collide_again = [&](const Contact &record, double g) {
+    contacts_.push_back(record);
+    Contact &c = contacts_.back();
     c.hint = warm_ ? c.impulse : 0.0;    // a candidate's impulse is 0
     c.g0 = g;
     c.target = -c.e * g;
@@ -112,8 +116,7 @@ int ContactSolver::activate(const double *const *v, const double *dv, double thr
     c.since = 0.0;
     c.weight = 1.0;
     c.later = false;
-    joined.push_back(static_cast<int>(contacts_.size()));
-    contacts_.push_back(c);
+    joined.push_back(static_cast<int>(contacts_.size()) - 1);
   };
   // a network pair joins the new phase with its whole network, or with the others pushed
   auto joins = [&](bool network, double g) { return (whole_network && network) || g < -threshold; };
@@ -136,19 +139,20 @@ int ContactSolver::activate(const double *const *v, const double *dv, double thr
     }
   }
   current_.resize(stay);
+  // the candidates likewise, from their compact copies in waiting_ (the records stay put)
   std::size_t keep = 0;
-  for (std::size_t q = 0; q < candidates_.size(); ++q) {
-    const Contact &c = candidates_[q];
-    const bool look = (whole_network && c.network) || !unmoved(c.i, c.j);
-    const double g = look ? normal_velocity(c, v, dv) : 0.0;
-    if (look && joins(c.network, g)) {
-      collide_again(c, g);
+  for (std::size_t q = 0; q < waiting_.size(); ++q) {
+    const Watch &w = waiting_[q];
+    const bool look = (whole_network && w.network) || !unmoved(w.i, w.j);
+    const double g = look ? relative_normal(w.i, w.j, w.n, v, dv) : 0.0;
+    if (look && joins(w.network, g)) {
+      collide_again(candidates_[w.entry], g);
     } else {
-      if (keep != q) candidates_[keep] = c;
+      if (keep != q) waiting_[keep] = w;
       ++keep;
     }
   }
-  candidates_.resize(keep);
+  waiting_.resize(keep);
   for (const int k : joined) current_.push_back(watch(contacts_[k], k));    // all above the others
   next_phase_ = solved;
   forget_moved();

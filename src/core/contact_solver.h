@@ -64,6 +64,7 @@ class ContactSolver {
     current_.clear();
     hot_current_ = false;
     candidates_.clear();
+    waiting_.clear();
     phase_start_ = next_phase_ = 0;
     planar_ = true;
     forget_moved();
@@ -212,7 +213,7 @@ class ContactSolver {
   double normal_velocity(const Contact &c, const double *const *v, const double *dv) const;
   static double violation(double impulse, double target, double g);
   std::vector<Contact> contacts_;
-  std::vector<Contact> candidates_;  // overlapping, not (yet) approaching
+  std::vector<Contact> candidates_;  // overlapping, not approaching when added (records)
   std::size_t phase_start_ = 0;     // contacts of the current phase start here
   std::size_t next_phase_ = 0;
   std::vector<int> coupled_;        // pairs sharing a particle with another pair
@@ -225,6 +226,7 @@ class ContactSolver {
   };
   static Watch watch(const Contact &c, int entry);
   std::vector<Watch> current_;      // the entries that speak for their pairs (not 'later'), ascending
+  std::vector<Watch> waiting_;      // the candidates that have not collided yet, ascending
   std::vector<int> spare_;          // activate(): the entries it makes
   std::vector<int> touched_;        // particles of the coupled pairs, each once (APGD)
   std::vector<char> seen_;          // apgd_begin(): marks while collecting touched_ (all 0 between)
