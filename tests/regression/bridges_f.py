@@ -12,9 +12,10 @@ strain 40 made so far (3 sets of 3 seeds, both LAMMPS versions), by about 0.02 a
 at strain 10 on LAMMPS 2021, 3.2 at strain 40 on the newest, session 12).
 doc/validation.md ("Where the time-step dependence comes from"): a first-order time-step
 error that converges (session 13: E(5) 1.085, 1.092, 1.103, 1.109 at f 0.02, 0.01, 0.005,
-0.0025, linear in f below 0.01 towards about 1.114), not the granular phase's own
-f-dependence (the same difference at a granular solid fraction of 0.5, where the granular
-phase alone has none, and with equal temperatures). So the comparison is printed (PASS-like REPORT lines within
+0.0025, linear in f below 0.01 towards about 1.114). Session 16 traced it to the granular
+flow around the agglomerate: with the agglomerate in it, the granular stress over strain 1-5
+is 17-24 % larger at f 0.01 (nu_g 0.5 and 0.65), against 4-9 % without it, and the
+bridged agglomerate's load and E follow. So the comparison is printed (PASS-like REPORT lines within
 the tolerance, MISSED beyond it) and not asserted. Asserted: every run reaches the strain,
 and every run of both f deforms, E > 1.05 at the last strain (the bridge model's result at
 the paper's Figure 6 case; the paper's drag gives E(100) 1.003 there: tools/run_main.sh),
