@@ -38,7 +38,7 @@ enum { NCOLL = 0, NFRESH, OVERLAP_SUM, NSWEEPS, NUNCONVERGED, NDEEP, DEEPEST, NE
 
 PairHardOverlap::PairHardOverlap(LAMMPS *lmp) :
     Pair(lmp), restitution(nullptr), drag_groupbits(0), rule(RULE_CONTACT), chains(false), max_sweeps(100), tolerance(1e-6), comm_mode(COMM_COUNTS),
-    sweeps_done(0), unconverged_steps(0), cascades(0), last_solve_step(-1), activation(1e-9), separation(0.0),
+    sweeps_done(0), unconverged_steps(0), cascades(0), last_solve_step(-1), activation(1e-9), separation(0.0), reach(0.0),
     whole_network(true), max_overlap(0.5), faults(lmp)
 {
   comm_forward = wetagg::ContactSolver::COUPLING_SUMS;    // the most per atom: coupling sums (increments: 3)
@@ -97,10 +97,11 @@ void PairHardOverlap::settings(int narg, char **arg)
     const bool known = strcmp(arg[iarg], "sweeps") == 0 || strcmp(arg[iarg], "rule") == 0 ||
         strcmp(arg[iarg], "tolerance") == 0 || strcmp(arg[iarg], "separate") == 0 ||
         strcmp(arg[iarg], "network") == 0 || strcmp(arg[iarg], "maxoverlap") == 0 ||
-        strcmp(arg[iarg], "warm") == 0 || strcmp(arg[iarg], "chains") == 0;
+        strcmp(arg[iarg], "warm") == 0 || strcmp(arg[iarg], "chains") == 0 ||
+        strcmp(arg[iarg], "reach") == 0;
     if (!known)
       error->all(FLERR, "Unknown pair style hard/overlap keyword '{}' (expected rule, chains, "
-                 "sweeps, tolerance, separate, network, maxoverlap or warm)", arg[iarg]);
+                 "reach, sweeps, tolerance, separate, network, maxoverlap or warm)", arg[iarg]);
     if (iarg + 2 > narg)
       error->all(FLERR, "Pair style hard/overlap keyword '{}' needs a value", arg[iarg]);
     if (strcmp(arg[iarg], "sweeps") == 0) {
@@ -119,6 +120,11 @@ void PairHardOverlap::settings(int narg, char **arg)
       separation = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
       if (!(separation >= 0.0 && separation <= 1.0))
         error->all(FLERR, "Pair style hard/overlap separate {} must lie in [0,1]", arg[iarg + 1]);
+    } else if (strcmp(arg[iarg], "reach") == 0) {
+      reach = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (!(reach >= 0.0 && reach <= 1.0))
+        error->all(FLERR, "Pair style hard/overlap reach {} must lie in [0,1] (a fraction of the "
+                   "contact distance)", arg[iarg + 1]);
     } else if (strcmp(arg[iarg], "network") == 0) {
       whole_network = first_of(arg[iarg], arg[iarg + 1], "whole", "layers");
     } else if (strcmp(arg[iarg], "warm") == 0) {
@@ -262,6 +268,15 @@ void PairHardOverlap::init_style()
   }
   maxrad.assign(ntypes + 1, 0.0);
   MPI_Allreduce(local.data(), maxrad.data(), ntypes + 1, MPI_DOUBLE, MPI_MAX, world);
+
+  // reach: the pairs short of contact come from the neighbor list, which holds every pair
+  // within the contact distance plus the skin when it is built
+  double widest = 0.0;
+  for (int t = 1; t <= ntypes; ++t) widest = MAX(widest, 2.0 * maxrad[t]);
+  if (reach > 0.0 && reach * widest > neighbor->skin)
+    error->all(FLERR, "Pair style hard/overlap reach {} needs a neighbor skin of at least {} (reach "
+               "times the largest contact distance, {}); the skin is {}", reach, reach * widest,
+               widest, neighbor->skin);
 }
 
 double PairHardOverlap::init_one(int i, int j)
@@ -313,7 +328,10 @@ void PairHardOverlap::compute(int eflag, int vflag)
     const int *jlist = firstneigh[i];
     for (int jj = 0; jj < numneigh[i]; ++jj) {
       const int j = jlist[jj] & NEIGHMASK;
-      if (!overlapping(i, j, x, v, radius, c)) continue;
+      if (!overlapping(i, j, x, v, radius, c)) {
+        if (reach > 0.0) add_near(i, j, x, v, radius, dt);
+        continue;
+      }
       const double r = sqrt(c.rsq);
       faults.note_overlap((c.contact - r) / c.contact, atom->tag[i], atom->tag[j], x[i]);
       const wetagg::ContactTiming timing = wetagg::contact_timing(c, dt);
@@ -366,6 +384,27 @@ bool PairHardOverlap::add_pair(int i, int j, const wetagg::PairContact &c, doubl
     return solver.add(i, j, timing.normal, c.contact, timing.since, c.dv, atom->rmass[i], atom->rmass[j],
                       restitution[atom->type[i]][atom->type[j]]);
   return add_at_overlap(i, j, c, r, true);
+}
+
+// reach: a pair short of contact by less than reach x its contact distance is a candidate
+// that collides, later in the step, once the step's collisions push it into approaching
+// fast enough to close its gap in the next drift (and faster than it approached before
+// them, so that a pair flying in freely still meets its partner as a fresh collision of a
+// later step). In continuous time such a push reaches it within the step; in a fixed step it
+// would arrive only a step later, so a push travels through a dense region one gap per
+// step. Pairs of two binder-held particles are left out: the binder's own contacts (fix
+// binder/bridges speculative) or the network answer theirs.
+void PairHardOverlap::add_near(int i, int j, double **x, double **v, const double *radius, double dt)
+{
+  if ((drag_groupbits & atom->mask[i]) && (drag_groupbits & atom->mask[j])) return;
+  const double contact = radius[i] + radius[j];
+  const double d[3] = {x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]};
+  const double r = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+  if (!(r >= contact && r < contact * (1.0 + reach))) return;
+  const double n[3] = {d[0] / r, d[1] / r, d[2] / r};
+  const double g = (v[i][0] - v[j][0]) * n[0] + (v[i][1] - v[j][1]) * n[1] + (v[i][2] - v[j][2]) * n[2];
+  solver.add_candidate(i, j, n, r, atom->rmass[i], atom->rmass[j], restitution[atom->type[i]][atom->type[j]],
+                       false, MAX((r - contact) / dt, -g));
 }
 
 // The pair at its overlapped positions: a collision if 'collide' and it approaches, else a

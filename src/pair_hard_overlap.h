@@ -62,6 +62,8 @@ class PairHardOverlap : public Pair {
   bigint last_solve_step;           // step of the last solve (-1: none); kept in restart files
   double activation;                // pushed-into-approach threshold, times the fastest approach
   double separation;                // fraction of binder-held overlaps removed per step (0: off)
+  double reach;                     // pairs short of contact by this fraction of it join the
+                                    // step's cascade when pushed to close the gap (0: off)
   bool whole_network;               // e = 0 binder pairs answer a push as one network
   double max_overlap;               // overlap (of the contact distance) that warns (0: never)
   FaultWatch faults;                // non-finite or lost atoms, deep overlaps, unconverged steps
@@ -85,6 +87,7 @@ class PairHardOverlap : public Pair {
   bool solve_step(int nlocal, int nall, double &fastest);
   void apply_solution(int nlocal);
   bool add_pair(int i, int j, const wetagg::PairContact &c, double r, const wetagg::ContactTiming &timing);
+  void add_near(int i, int j, double **x, double **v, const double *radius, double dt);
   bool add_at_overlap(int i, int j, const wetagg::PairContact &c, double r, bool collide);
   bool next_chain_round(int nlocal, double fastest);
   bool first_of(const char *keyword, const char *value, const char *first, const char *second);

@@ -56,7 +56,7 @@ bool ContactSolver::add(int i, int j, const double *n, double arm, double since,
 }
 
 void ContactSolver::add_candidate(int i, int j, const double *n, double arm, double mi, double mj,
-                                  double e, bool network)
+                                  double e, bool network, double allow)
 {
   Contact c;
   c.i = i;
@@ -73,6 +73,7 @@ void ContactSolver::add_candidate(int i, int j, const double *n, double arm, dou
   c.impulse = 0.0;
   c.hint = 0.0;
   c.g0 = 0.0;
+  c.allow = allow;
   planar_ = planar_ && c.n[2] == 0.0;
   waiting_.push_back(watch(c, static_cast<int>(candidates_.size())));
   candidates_.push_back(c);
@@ -119,7 +120,11 @@ int ContactSolver::activate(const double *const *v, const double *dv, double thr
     joined.push_back(static_cast<int>(contacts_.size()) - 1);
   };
   // a network pair joins the new phase with its whole network, or with the others pushed
-  auto joins = [&](bool network, double g) { return (whole_network && network) || g < -threshold; };
+  // (a pair short of contact only once it approaches faster than its 'allow'; for every
+  // other pair allow is 0 and the test is g < -threshold, threshold >= 0)
+  auto joins = [&](const Watch &w, double g) {
+    return (whole_network && w.network) || g < -std::max(threshold, w.allow);
+  };
   // only the newest entry of a pair speaks for it: current_ lists those, ascending, so the
   // pairs that collide again are appended in the order of their earlier entries (the scan
   // reads the compact copies in current_; the records only of the pairs that join)
@@ -130,7 +135,7 @@ int ContactSolver::activate(const double *const *v, const double *dv, double thr
     // (a network pair joins a whole-network phase whatever its velocity)
     const bool look = (whole_network && w.network) || !unmoved(w.i, w.j);
     const double g = look ? relative_normal(w.i, w.j, w.n, v, dv) : 0.0;
-    if (look && joins(w.network, g)) {
+    if (look && joins(w, g)) {
       contacts_[w.entry].later = true;
       collide_again(contacts_[w.entry], g);
     } else {
@@ -145,7 +150,7 @@ int ContactSolver::activate(const double *const *v, const double *dv, double thr
     const Watch &w = waiting_[q];
     const bool look = (whole_network && w.network) || !unmoved(w.i, w.j);
     const double g = look ? relative_normal(w.i, w.j, w.n, v, dv) : 0.0;
-    if (look && joins(w.network, g)) {
+    if (look && joins(w, g)) {
       collide_again(candidates_[w.entry], g);
     } else {
       if (keep != q) waiting_[keep] = w;
@@ -287,7 +292,7 @@ inline double ContactSolver::normal_velocity(const Contact &c, const double *con
 
 ContactSolver::Watch ContactSolver::watch(const Contact &c, int entry)
 {
-  return Watch{entry, c.i, c.j, c.network, {c.n[0], c.n[1], c.n[2]}};
+  return Watch{entry, c.i, c.j, c.network, {c.n[0], c.n[1], c.n[2]}, c.allow};
 }
 
 template <int D>

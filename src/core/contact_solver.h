@@ -49,6 +49,8 @@ struct Contact {
   bool later;         // the pair collided again in a later phase (a newer entry follows)
   bool network;       // an e = 0 pair of binder-held particles (see activate())
   double hint;        // warm start: the pair's impulse in its previous phase (see warm_start)
+  double allow = 0.0; // a candidate short of contact: the approach speed that closes its gap
+                      // within a step (see add_candidate); 0 for every other entry
 };
 
 class ContactSolver {
@@ -73,9 +75,12 @@ class ContactSolver {
 
   // An overlapping pair that does not approach now but may be pushed into approach by
   // the other collisions of the step (a persistent contact in an agglomerate, a pair just
-  // bounced apart); 'e' is the restitution to use if that happens.
+  // bounced apart); 'e' is the restitution to use if that happens. A pair short of contact
+  // (pair_style hard/overlap reach) is a candidate with 'allow' > 0: it collides only once
+  // the step's collisions make it approach faster than 'allow' (the speed that would close
+  // its gap in the next drift, or its own approach speed at detection if that is faster).
   void add_candidate(int i, int j, const double *n, double arm, double mi, double mj, double e,
-                     bool network = false);
+                     bool network = false, double allow = 0.0);
 
   // After the contacts are solved: every overlapping pair (candidate, or contact solved
   // before) whose normal relative velocity is now below -threshold collides again, later
@@ -223,6 +228,7 @@ class ContactSolver {
     int entry, i, j;
     bool network;
     double n[3];
+    double allow;
   };
   static Watch watch(const Contact &c, int entry);
   std::vector<Watch> current_;      // the entries that speak for their pairs (not 'later'), ascending

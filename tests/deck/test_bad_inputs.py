@@ -210,6 +210,10 @@ case("pair_style chains with rule overlap", pair("pair_style hard/overlap rule o
      "chains yes needs rule contact")
 case("pair_style chains without yes or no", pair("pair_style hard/overlap chains 1\npair_coeff * * 0.5"),
      "chains '1' is not 'yes' or 'no'")
+case("pair_style reach negative", pair("pair_style hard/overlap reach -0.1\npair_coeff * * 0.5"),
+     "reach -0.1 must lie in [0,1]")
+case("pair_style reach beyond the neighbor skin", pair("pair_style hard/overlap reach 0.5\npair_coeff * * 0.5"),
+     ["reach 0.5 needs a neighbor skin of at least 0.5", "the skin is 0.3"])
 case("pair_style with a stray argument", pair("pair_style hard/overlap 2.5\npair_coeff * * 0.5"),
      "Unknown pair style hard/overlap keyword '2.5'")
 case("pair_style keyword without value", pair("pair_style hard/overlap sweeps\npair_coeff * * 0.5"),
@@ -496,6 +500,8 @@ CONTROLS = [
     ("fix neighbor/shear", sheared_gas("fix nb all neighbor/shear\nrun 1")),
     ("pair_style hard/overlap chains yes in a sheared gas",
      sheared_gas("pair_style hard/overlap chains yes\npair_coeff * * 0.9\nrun 5")),
+    ("pair_style hard/overlap reach at the skin in a sheared gas",
+     sheared_gas("pair_style hard/overlap reach 0.3\npair_coeff * * 0.9\nrun 5")),
     ("fix binder/bridges", bridges(CONST)),
     ("compute fragments", fragments("frag all fragments br")),
 ]

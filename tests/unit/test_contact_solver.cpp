@@ -211,3 +211,55 @@ TEST(ContactSolver, ResultDoesNotDependOnPairOrder)
       EXPECT_NEAR(a.x[3 * i + k], b.x[3 * (3 - i) + k], 1e-13);
     }
 }
+
+namespace {
+// Three disks in a row, diameter 1, unit masses: A (moving +x at 1) overlaps B, and B is
+// short of contact with C by 'gap'. A-B collides (e = 1); B-C is a candidate short of
+// contact (pair_style hard/overlap reach), allowed to approach at max(gap/dt, its own
+// approach) before it collides. Returns the x velocities after the step's phases.
+std::vector<double> row_with_gap(double gap, double dt, double vc = 0.0)
+{
+  std::vector<double> v = {1.0, 0, 0, 0, 0, 0, vc, 0, 0};
+  const double n[3] = {-1.0, 0.0, 0.0};    // from the second disk of each pair to the first
+  const double dv_ab[3] = {v[0] - v[3], 0.0, 0.0};
+  ContactSolver solver;
+  solver.add(0, 1, n, 0.99, 0.0, dv_ab, 1.0, 1.0, 1.0);
+  const double g_bc = (v[3] - v[6]) * n[0];
+  solver.add_candidate(1, 2, n, 1.0 + gap, 1.0, 1.0, 1.0, false, std::max(gap / dt, -g_bc));
+  std::vector<double> sums, dv(9, 0.0), inv(3, 1.0);
+  std::vector<const double *> vp = {&v[0], &v[3], &v[6]};
+  for (int phase = 0; phase < 10; ++phase) {
+    if (phase > 0) {
+      if (solver.activate(vp.data(), dv.data(), 1e-9) == 0) break;
+      solver.begin_phase();
+    }
+    solver.coupling(3, sums);
+    solver.set_weights(sums, inv.data());
+    solver.sweep(vp.data(), dv.data(), inv.data(), 3);
+  }
+  return {v[0] + dv[0], v[3] + dv[3], v[6] + dv[6]};
+}
+}    // namespace
+
+TEST(ContactSolver, PairShortOfContactCollidesWhenPushedToCloseItsGapWithinTheStep)
+{
+  // pushed at 1 towards C, B closes a gap of 0.01 within a step of 0.1 (0.01 / 0.1 = 0.1 < 1):
+  // the push goes on to C in the same step, as between hard disks in continuous time
+  const std::vector<double> joined = row_with_gap(0.01, 0.1);
+  EXPECT_NEAR(joined[0], 0.0, 1e-14);
+  EXPECT_NEAR(joined[1], 0.0, 1e-14);
+  EXPECT_NEAR(joined[2], 1.0, 1e-14);
+  // within a step of 0.001 it would not (0.01 / 0.001 = 10 > 1): C waits for a later step
+  const std::vector<double> apart = row_with_gap(0.01, 0.001);
+  EXPECT_NEAR(apart[0], 0.0, 1e-14);
+  EXPECT_NEAR(apart[1], 1.0, 1e-14);
+  EXPECT_EQ(apart[2], 0.0);
+  // C coming at B at 0.5 (allowed 0.5): B's push makes them approach at 1.5, so they collide;
+  // B then rebounds into A. Momentum and (e = 1) energy are kept: A -0.5, B 0, C 1
+  const std::vector<double> v = row_with_gap(0.01, 0.1, -0.5);
+  EXPECT_NEAR(v[0], -0.5, 1e-14);
+  EXPECT_NEAR(v[1], 0.0, 1e-14);
+  EXPECT_NEAR(v[2], 1.0, 1e-14);
+  EXPECT_NEAR(v[0] + v[1] + v[2], 1.0 - 0.5, 1e-14);
+  EXPECT_NEAR(v[0] * v[0] + v[1] * v[1] + v[2] * v[2], 1.0 + 0.25, 1e-13);
+}
