@@ -49,8 +49,9 @@ if(WETAGG_SANITIZE)
 endif()
 
 # each Python test file is one ctest test; WORKING_DIRECTORY keeps outputs in the build
+# (arguments after the timeout go to the script)
 function(wetagg_python_test name script label timeout)
-  add_test(NAME ${name} COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/${script}
+  add_test(NAME ${name} COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/${script} ${ARGN}
            WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(${name} PROPERTIES ENVIRONMENT "${WETAGG_TEST_ENV}" LABELS ${label}
                        TIMEOUT ${timeout})
@@ -83,3 +84,5 @@ wetagg_python_test(tools_overlap_depth tools/test_overlap_depth.py tools 60)
 wetagg_python_test(regression_table1 regression/table1.py regression 2400)
 wetagg_python_test(regression_agglomerate regression/agglomerate.py regression 2400)
 wetagg_python_test(regression_bridges_f regression/bridges_f.py regression 2400)
+# issue 8's criterion, asserted: with pair_style hard/overlap reach 0.3 (doc/validation.md)
+wetagg_python_test(regression_bridges_f_reach regression/bridges_f.py regression 2400 --var reach 0.3 --assert)

@@ -21,7 +21,13 @@ and every run of both f deforms, E > 1.05 at the last strain (the bridge model's
 the paper's Figure 6 case; the paper's drag gives E(100) 1.003 there: tools/run_main.sh),
 so the time-step dependence is of the deformation's rate, not of whether it happens.
 
+With --var reach 0.3 (pair_style hard/overlap reach: pushes cross small gaps within a step)
+the differences stay within the tolerance (session 16, 3 seeds every 5 strain units to 40:
+largest 2.7 combined standard errors on LAMMPS 2021, 1.2 on the newest every 10), and
+--assert makes that a check: ctest regression_bridges_f_reach.
+
   python3 tests/regression/bridges_f.py [--seeds 20011 31337 777] [--strain 40] [--every 10]
+                                       [--var NAME VALUE ...] [--assert]
 """
 import argparse
 import concurrent.futures as cf
@@ -46,11 +52,15 @@ def main():
     ap.add_argument("--every", type=float, default=10.0)
     ap.add_argument("--floor", type=float, default=0.002, help="smallest tolerance in E")
     ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--var", nargs=2, action="append", default=[], metavar=("NAME", "VALUE"),
+                    help="another deck variable for every run (e.g. --var reach 0.3)")
+    ap.add_argument("--assert", dest="assert_within", action="store_true",
+                    help="fail where the difference exceeds the tolerance (the issue's criterion)")
     a = ap.parse_args()
     if len(a.seeds) < 2:
         sys.exit("ERROR: --seeds needs at least 2 seeds (the noise is their spread)")
     with cf.ThreadPoolExecutor(a.jobs) as pool:
-        futs = {(f, s): pool.submit(run_case, 0.018, a.strain, f, s, "bridges", {"binder": "bridges"})
+        futs = {(f, s): pool.submit(run_case, 0.018, a.strain, f, s, "bridges", {"binder": "bridges", **dict(a.var)})
                 for f in (0.02, 0.01) for s in a.seeds}
         res = {k: v.result() for k, v in futs.items()}
 
@@ -67,8 +77,11 @@ def main():
         print(f"| {t:g} | {m2:.4f} +- {s2:.4f} | {m1:.4f} +- {s1:.4f} | {m1 - m2:+.4f} | {tol:.4f} |")
         what = (f"E({t:g}) over {len(a.seeds)} seeds: f = 0.01 {m1:.4f} +- {s1:.4f} vs f = 0.02 {m2:.4f} +- {s2:.4f} "
                 f"(difference {m1 - m2:+.4f}, tolerance {tol:.4f})")
-        print(("REPORT: within the tolerance, " if abs(m1 - m2) <= tol else
-               "MISSED (reported, not asserted: the time-step dependence of the docstring): ") + what)
+        if a.assert_within:
+            c.check(abs(m1 - m2) <= tol, what)
+        else:
+            print(("REPORT: within the tolerance, " if abs(m1 - m2) <= tol else
+                   "MISSED (reported, not asserted: the time-step dependence of the docstring): ") + what)
     print(f"REPORT: largest difference {worst:.2f} combined standard errors")
     for f in (0.02, 0.01):
         rots = [-at(res[(f, s)], a.strain)[ROT_CCW] for s in a.seeds]
