@@ -329,7 +329,7 @@ void PairHardOverlap::compute(int eflag, int vflag)
     for (int jj = 0; jj < numneigh[i]; ++jj) {
       const int j = jlist[jj] & NEIGHMASK;
       if (!overlapping(i, j, x, v, radius, c)) {
-        if (reach > 0.0) add_near(i, j, x, v, radius, dt);
+        if (reach > 0.0) add_near(i, j, c, v, dt);
         continue;
       }
       const double r = sqrt(c.rsq);
@@ -394,17 +394,20 @@ bool PairHardOverlap::add_pair(int i, int j, const wetagg::PairContact &c, doubl
 // would arrive only a step later, so a push travels through a dense region one gap per
 // step. Pairs of two binder-held particles are left out: the binder's own contacts (fix
 // binder/bridges speculative) or the network answer theirs.
-void PairHardOverlap::add_near(int i, int j, double **x, double **v, const double *radius, double dt)
+void PairHardOverlap::add_near(int i, int j, const wetagg::PairContact &c, double **v, double dt)
 {
+  // c: as overlapping() left it for a pair that does not overlap (contact, delta, rsq)
   if ((drag_groupbits & atom->mask[i]) && (drag_groupbits & atom->mask[j])) return;
-  const double contact = radius[i] + radius[j];
-  const double d[3] = {x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]};
-  const double r = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-  if (!(r >= contact && r < contact * (1.0 + reach))) return;
-  const double n[3] = {d[0] / r, d[1] / r, d[2] / r};
+  // most neighbors lie beyond the reach: skip them before the square root (the margin keeps
+  // every pair the exact test below would take)
+  const double limit = c.contact * (1.0 + reach);
+  if (c.rsq > limit * limit * (1.0 + 1e-9)) return;
+  const double r = sqrt(c.rsq);
+  if (!(r >= c.contact && r < limit)) return;
+  const double n[3] = {c.delta[0] / r, c.delta[1] / r, c.delta[2] / r};
   const double g = (v[i][0] - v[j][0]) * n[0] + (v[i][1] - v[j][1]) * n[1] + (v[i][2] - v[j][2]) * n[2];
   solver.add_candidate(i, j, n, r, atom->rmass[i], atom->rmass[j], restitution[atom->type[i]][atom->type[j]],
-                       false, MAX((r - contact) / dt, -g));
+                       false, MAX((r - c.contact) / dt, -g));
 }
 
 // The pair at its overlapped positions: a collision if 'collide' and it approaches, else a

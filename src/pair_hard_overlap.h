@@ -87,7 +87,7 @@ class PairHardOverlap : public Pair {
   bool solve_step(int nlocal, int nall, double &fastest);
   void apply_solution(int nlocal);
   bool add_pair(int i, int j, const wetagg::PairContact &c, double r, const wetagg::ContactTiming &timing);
-  void add_near(int i, int j, double **x, double **v, const double *radius, double dt);
+  void add_near(int i, int j, const wetagg::PairContact &c, double **v, double dt);
   bool add_at_overlap(int i, int j, const wetagg::PairContact &c, double r, bool collide);
   bool next_chain_round(int nlocal, double fastest);
   bool first_of(const char *keyword, const char *value, const char *first, const char *second);
