@@ -1,27 +1,21 @@
 """Reading in.radial's stress.dump (tools/dev/probe/make_decks.py): the frames, and each
 granular disk's distance from the agglomerate's surface with its pressure and shear virial."""
+import os
 import re
+import sys
 
 import numpy as np
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
+import overlap_depth  # noqa: E402
+
 
 def frames(path):
-    """Yields (step, lx, ly, xy, rows) per frame; rows: id type xs ys sxx syy sxy."""
-    with open(path) as fh:
-        while True:
-            line = fh.readline()
-            if not line:
-                return
-            assert line.startswith('ITEM: TIMESTEP')
-            step = int(fh.readline())
-            fh.readline()
-            n = int(fh.readline())
-            fh.readline()
-            b = [list(map(float, fh.readline().split())) for _ in range(3)]
-            xy = b[0][2] if len(b[0]) > 2 else 0.0
-            xlo, xhi = b[0][0] - min(0, xy), b[0][1] - max(0, xy)
-            fh.readline()
-            yield step, xhi - xlo, b[1][1] - b[1][0], xy, np.loadtxt([fh.readline() for _ in range(n)])
+    """Yields (step, lx, ly, xy, rows) per frame; rows: id type xs ys sxx syy sxy (the
+    dump's columns, read by tools/overlap_depth.py's reader)."""
+    for step, lo, hi, tilt, cols in overlap_depth.frames(path):
+        rows = np.column_stack([cols[c] for c in cols])
+        yield step, hi[0] - lo[0], hi[1] - lo[1], tilt[0], rows
 
 
 def particle_diameter(log_text):
