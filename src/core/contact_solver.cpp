@@ -296,9 +296,12 @@ ContactSolver::Watch ContactSolver::watch(const Contact &c, int entry)
 }
 
 template <int D>
-inline double ContactSolver::hot_velocity(const Hot &h, const double *const *v, const double *dv)
+inline double ContactSolver::increment_normal(const Hot &h, const double *dv)
 {
-  return relative_normal_d<D>(h.i, h.j, h.n, v, dv);
+  const double *di = dv + 3 * h.i, *dj = dv + 3 * h.j;
+  double g = (di[0] - dj[0]) * h.n[0] + (di[1] - dj[1]) * h.n[1];
+  if (D == 3) g += (di[2] - dj[2]) * h.n[2];
+  return g;
 }
 
 inline double ContactSolver::violation(double impulse, double target, double g)
@@ -367,8 +370,9 @@ int ContactSolver::worst_contact(const double *const *v, const double *dv, doubl
     // during the accelerated iterations: the same numbers from their contiguous copy
     for (std::size_t q = 0; q < hot_.size(); ++q) {
       const Hot &h = hot_[q];
-      const double g = planar_ ? hot_velocity<2>(h, v, dv) : hot_velocity<3>(h, v, dv);
-      const double miss = ContactSolver::violation(h.impulse, h.target, g);
+      // g - target from the phase's constant part and the increments
+      const double off = h.base + (planar_ ? increment_normal<2>(h, dv) : increment_normal<3>(h, dv));
+      const double miss = h.impulse > 0.0 ? std::fabs(off) : std::max(0.0, -off);
       if (miss > violation) {
         violation = miss;
         worst = coupled_[q];
@@ -387,7 +391,8 @@ int ContactSolver::worst_contact(const double *const *v, const double *dv, doubl
   return worst;
 }
 
-void ContactSolver::apgd_begin(const double *dvx, double *dvy, int nall, const double *inv_mass)
+void ContactSolver::apgd_begin(const double *const *v, const double *dvx, double *dvy, int nall,
+                               const double *inv_mass)
 {
   yimp_.resize(coupled_.size());
   xnew_.resize(coupled_.size());
@@ -395,7 +400,7 @@ void ContactSolver::apgd_begin(const double *dvx, double *dvy, int nall, const d
   touched_.clear();
   if (seen_.size() < static_cast<std::size_t>(nall)) seen_.resize(nall, 0);
   // what the iterations read of each coupled pair, contiguous and in their order, and
-  // the pairs' particles, each once (apgd_advance copies their increments)
+  // the pairs' particles, each once (apgd_advance updates their extrapolated increments)
   for (std::size_t q = 0; q < coupled_.size(); ++q) {
     const Contact &c = contacts_[coupled_[q]];
     Hot &h = hot_[q];
@@ -403,7 +408,10 @@ void ContactSolver::apgd_begin(const double *dvx, double *dvy, int nall, const d
     h.j = c.j;
     for (int d = 0; d < 3; ++d) h.n[d] = c.n[d];
     h.wmu = c.weight * c.mu;
-    h.target = c.target;
+    // the velocities at the start of the step do not change while the phase iterates: their
+    // part of the gradient is taken once here, so the iterations read the increments only
+    const double *vi = v[c.i], *vj = v[c.j];
+    h.base = (vi[0] - vj[0]) * c.n[0] + (vi[1] - vj[1]) * c.n[1] + (vi[2] - vj[2]) * c.n[2] - c.target;
     h.inv_i = inv_mass[c.i];
     h.inv_j = inv_mass[c.j];
     h.impulse = c.impulse;
@@ -414,8 +422,11 @@ void ContactSolver::apgd_begin(const double *dvx, double *dvy, int nall, const d
         touched_.push_back(p);
       }
   }
-  for (const int p : touched_) seen_[p] = 0;
-  for (int d = 0; d < 3 * nall; ++d) dvy[d] = dvx[d];
+  for (const int p : touched_) {
+    seen_[p] = 0;
+    // the iterations read the increments of these particles only
+    for (int d = 0; d < 3; ++d) dvy[3 * p + d] = dvx[3 * p + d];
+  }
   theta_ = 1.0;
   hot_current_ = true;
 }
@@ -427,13 +438,13 @@ void ContactSolver::apgd_end()
   hot_current_ = false;
 }
 
-double ContactSolver::apgd_gradient_step(const double *const *v, const double *dvy, int nowned)
+double ContactSolver::apgd_gradient_step(const double *dvy, int nowned)
 {
-  return planar_ ? gradient_step<2>(v, dvy, nowned) : gradient_step<3>(v, dvy, nowned);
+  return planar_ ? gradient_step<2>(dvy, nowned) : gradient_step<3>(dvy, nowned);
 }
 
 template <int D>
-double ContactSolver::gradient_step(const double *const *v, const double *dvy, int nowned)
+double ContactSolver::gradient_step(const double *dvy, int nowned)
 {
   // projected, diagonally preconditioned gradient step from the extrapolated impulses;
   // the return value (restart test grad . (x_new - x_old)) counts a pair seen twice (with
@@ -441,8 +452,7 @@ double ContactSolver::gradient_step(const double *const *v, const double *dvy, i
   double restart = 0.0;
   for (std::size_t q = 0; q < hot_.size(); ++q) {
     const Hot &h = hot_[q];
-    const double g = hot_velocity<D>(h, v, dvy);
-    const double grad = g - h.target;
+    const double grad = h.base + increment_normal<D>(h, dvy);
     xnew_[q] = std::max(0.0, yimp_[q] - h.wmu * grad);
     const double share = (h.i < nowned && h.j < nowned) ? 1.0 : 0.5;
     restart += share * grad * (xnew_[q] - h.impulse);
@@ -470,27 +480,28 @@ void ContactSolver::advance(double restart_sum, double *dvx, double *dvy, int no
     beta = theta_ * (1.0 - theta_) / (t2 + next);
     theta_ = next;
   }
-  // x_new - x_old changes the increments of x; y = x_new + beta (x_new - x_old)
+  // y = x_new + beta (x_new - x_old), so dvy = dvx_new + beta (dvx_new - dvx_old) per
+  // particle: one pass over the touched particles instead of a second spread over the pairs
+  if (beta != 0.0) {
+    before_.resize(D * touched_.size());
+    for (std::size_t t = 0; t < touched_.size(); ++t)
+      for (int d = 0; d < D; ++d) before_[D * t + d] = dvx[3 * touched_[t] + d];
+  }
   for (std::size_t q = 0; q < hot_.size(); ++q) {
     Hot &h = hot_[q];
     const double step = xnew_[q] - h.impulse;
     h.impulse = xnew_[q];
     yimp_[q] = xnew_[q] + beta * step;
-    xnew_[q] = step;    // kept for the extrapolated increments below
     if (step == 0.0) continue;
     spread<D>(dvx, h.i, h.j, h.n, step * h.inv_i, step * h.inv_j, nowned);
   }
-  // dvy = dvx + beta M^-1 J^T (x_new - x_old)
-  for (const int p : touched_) {
+  for (std::size_t t = 0; t < touched_.size(); ++t) {
+    const int p = touched_[t];
     if (p >= nowned) continue;
-    for (int d = 0; d < D; ++d) dvy[3 * p + d] = dvx[3 * p + d];
-  }
-  if (beta == 0.0) return;
-  for (std::size_t q = 0; q < hot_.size(); ++q) {
-    const Hot &h = hot_[q];
-    const double step = beta * xnew_[q];
-    if (step == 0.0) continue;
-    spread<D>(dvy, h.i, h.j, h.n, step * h.inv_i, step * h.inv_j, nowned);
+    for (int d = 0; d < D; ++d) {
+      const double now = dvx[3 * p + d];
+      dvy[3 * p + d] = beta == 0.0 ? now : now + beta * (now - before_[D * t + d]);
+    }
   }
 }
 

@@ -169,10 +169,13 @@ class ContactSolver {
   // dense agglomerate, a dense granular flow). Start after the first sweep; each
   // iteration is gradient_step (local; its return value summed over ranks), then
   // advance with that global sum. dvx: increments of the current impulses, dvy: of the
-  // extrapolated ones (both 3 per particle; dvy must be current on all particles
-  // before gradient_step, dvx only for residual()).
-  void apgd_begin(const double *dvx, double *dvy, int nall, const double *inv_mass);
-  double apgd_gradient_step(const double *const *v, const double *dvy, int nowned);
+  // extrapolated ones (both 3 per particle; the rows of the coupled pairs' particles are
+  // the ones read and written: dvy must be current on those, ghosts included, before
+  // gradient_step, dvx only for residual()). v: the velocities at the start of the step, as
+  // for sweep; apgd_begin reads them once (they do not change while a phase iterates).
+  void apgd_begin(const double *const *v, const double *dvx, double *dvy, int nall,
+                  const double *inv_mass);
+  double apgd_gradient_step(const double *dvy, int nowned);
   void apgd_advance(double restart_sum, double *dvx, double *dvy, int nowned);
   // Ends the iterations: the impulses, kept in their contiguous copy while they run, go
   // back to contacts(). Call it before reading contacts() after apgd_begin (set_weights,
@@ -239,14 +242,17 @@ class ContactSolver {
   std::vector<char> held_;          // owned particles with a persistent impulse (displacements)
   struct Hot {                      // a coupled pair as the APGD iterations read it
     int i, j;
-    double n[3], wmu, target, inv_i, inv_j, impulse;
+    double n[3], wmu;
+    double base;                    // normal relative velocity at the step's start, less the target
+    double inv_i, inv_j, impulse;
   };
   std::vector<Hot> hot_;
+  std::vector<double> before_;      // advance(): increments of the touched particles before it
   template <int D>
-  static double hot_velocity(const Hot &h, const double *const *v, const double *dv);
+  static double increment_normal(const Hot &h, const double *dv);
   // the iterations over D components: 2 where every normal has n[2] == 0 (planar_: 2D),
   // which skips terms that are exact zeros (the same arithmetic, bit for bit)
-  template <int D> double gradient_step(const double *const *v, const double *dvy, int nowned);
+  template <int D> double gradient_step(const double *dvy, int nowned);
   template <int D> void advance(double restart_sum, double *dvx, double *dvy, int nowned);
   bool planar_ = true;              // every entry and candidate since clear() lies in xy
   std::vector<double> warm_u_;      // warm_start(): M^-1 J^T h
