@@ -29,6 +29,8 @@
 #include "wetagg_compat.h"
 #include "wetagg_output.h"
 
+#include <cfloat>
+#include <cmath>
 #include <cstring>
 #include <stdexcept>
 
@@ -491,23 +493,36 @@ bool PairHardOverlap::solve_step(int nlocal, int nall, double &fastest)
   inv_mass.resize(nall);
   for (int i = 0; i < nall; ++i) inv_mass[i] = 1.0 / rmass[i];
   dv.assign(3 * static_cast<size_t>(nall), 0.0);
-  double fastest_local = solver.largest_approach();
-  fastest = 0.0;
-  MPI_Allreduce(&fastest_local, &fastest, 1, MPI_DOUBLE, MPI_MAX, world);
+  // the step's fastest approach sets the tolerance and the activation threshold; the largest
+  // velocity component sets their floor: a relative velocity is computed from velocities
+  // of that size, so a miss within its rounding cannot be resolved and counts as met
+  double largest_local[2] = {solver.largest_approach(), 0.0}, largest[2] = {0.0, 0.0};
+  for (int i = 0; i < nall; ++i)
+    for (int k = 0; k < 3; ++k) largest_local[1] = MAX(largest_local[1], fabs(v[i][k]));
+  MPI_Allreduce(largest_local, largest, 2, MPI_DOUBLE, MPI_MAX, world);
+  fastest = largest[0];
+  const double floor = ROUNDOFF * largest[1];
+  const double accept = MAX(tolerance * fastest, floor);
+  const double threshold = MAX(MAX(activation, tolerance) * fastest, floor);
   sweeps_done = 0;
   bool converged = true;
-  // flags of the phase about to be solved, or'ed over ranks (ContactSolver::phase_flags)
-  const int first_flags = solver.phase_flags(nlocal);
+  // flags of the phase about to be solved, or'ed over ranks (ContactSolver::phase_flags);
+  // the first exchange after a phase finds the owned atoms that ghosts copy (shared)
+  const int first_flags = solver.phase_flags(nlocal) | wetagg::ContactSolver::PHASE_SHARED;
   int flags = 0;
   MPI_Allreduce(&first_flags, &flags, 1, MPI_INT, MPI_BOR, world);
+  shared.assign(nlocal, 0);
+  finding_shared = true;
   while (true) {
-    converged = solve_contacts(nlocal, nall, tolerance * fastest, flags & wetagg::ContactSolver::PHASE_GHOSTS);
+    converged = solve_contacts(nlocal, nall, accept, flags & wetagg::ContactSolver::PHASE_GHOSTS);
     // nothing collided, nothing was pushed; and a pair counts as pushed into approach only
     // beyond what the solver tolerance leaves
     if (sweeps_done >= max_sweeps || fastest <= 0.0) break;
-    comm_mode = COMM_INCREMENTS;
-    wetagg::compat::forward_comm(comm, this);
-    const double threshold = MAX(activation, tolerance) * fastest;
+    if (flags & wetagg::ContactSolver::PHASE_SHARED) {
+      comm_mode = COMM_INCREMENTS;
+      wetagg::compat::forward_comm(comm, this);
+      finding_shared = false;
+    }
     int pushed = 0;
     if (whole_network) {
       const int pushed_local = solver.network_pushed(v, dv.data(), threshold) ? 1 : 0;
@@ -515,7 +530,7 @@ bool PairHardOverlap::solve_step(int nlocal, int nall, double &fastest)
     }
     // one reduction: whether any rank added a pair, and the new phase's flags
     const int added_local = solver.activate(v, dv.data(), threshold, pushed != 0);
-    const int next_local = (added_local > 0 ? PHASE_ADDED : 0) | solver.phase_flags(nlocal);
+    const int next_local = (added_local > 0 ? PHASE_ADDED : 0) | solver.phase_flags(nlocal, shared.data());
     MPI_Allreduce(&next_local, &flags, 1, MPI_INT, MPI_BOR, world);
     if (!(flags & PHASE_ADDED)) break;
     solver.begin_phase();
@@ -661,7 +676,7 @@ bool PairHardOverlap::solve_contacts(int nlocal, int nall, double accept, bool p
   MPI_Allreduce(&local, &worst, 1, MPI_DOUBLE, MPI_MAX, world);
   if (worst <= accept) return true;
   dvy.resize(dv.size());
-  solver.apgd_begin(v, dv.data(), dvy.data(), nall, inv_mass.data());
+  solver.apgd_begin(v, dv.data(), dvy.data(), nall, inv_mass.data(), ghosts);
   while (sweeps_done < max_sweeps) {
     const double part = solver.apgd_gradient_step(dvy.data(), nlocal);
     double restart = 0.0;
@@ -709,6 +724,9 @@ int PairHardOverlap::pack_forward_comm(int n, int *list, double *buf, int /*pbc_
 {
   // velocity increments and counts do not change under periodic or Lees-Edwards shifts
   int m = 0;
+  if (finding_shared && comm_mode == COMM_INCREMENTS)
+    for (int ii = 0; ii < n; ++ii)
+      if (list[ii] < atom->nlocal) shared[list[ii]] = 1;
   for (int ii = 0; ii < n; ++ii) {
     const int j = list[ii];
     if (comm_mode == COMM_COUNTS) {

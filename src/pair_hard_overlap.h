@@ -18,6 +18,7 @@ PairStyle(hard/overlap,PairHardOverlap);
 #include "fault_watch.h"
 #include "pair.h"
 
+#include <cfloat>
 #include <string>
 #include <vector>
 
@@ -61,6 +62,9 @@ class PairHardOverlap : public Pair {
   bigint cascades;                  // rounds of collisions caused by other collisions
   bigint last_solve_step;           // step of the last solve (-1: none); kept in restart files
   double activation;                // pushed-into-approach threshold, times the fastest approach
+  // floor of the tolerance and of the threshold, times the step's largest velocity
+  // component: the rounding of a relative velocity computed from such velocities
+  static constexpr double ROUNDOFF = 16.0 * DBL_EPSILON;
   double separation;                // fraction of binder-held overlaps removed per step (0: off)
   double reach;                     // pairs short of contact by this fraction of it join the
                                     // step's cascade when pushed to close the gap (0: off)
@@ -73,14 +77,21 @@ class PairHardOverlap : public Pair {
   std::vector<double> counts;       // coupling sums (ContactSolver::COUPLING_SUMS) per owned+ghost atom
   std::vector<double> inv_mass;
   std::vector<double> dx;           // position corrections of owned atoms (rule contact)
+  // owned atoms that some rank or periodic image holds as a ghost (the forward
+  // communication sends them), found by the first exchange of increments of each solve:
+  // a phase none of whose pairs has such an atom or a ghost, on any rank, changes no
+  // ghost's increments, so the exchange after it is skipped
+  std::vector<char> shared;
+  bool finding_shared = false;
   wetagg::OverlapStats last_step;
 
   void allocate();
   bool already_solved();
   void report_run_counts();
   // or'ed with ContactSolver::phase_flags() in the phase loop's one reduction
-  static constexpr int PHASE_ADDED = 4;
-  static_assert((PHASE_ADDED & (wetagg::ContactSolver::WARM_ANY | wetagg::ContactSolver::PHASE_GHOSTS)) == 0,
+  static constexpr int PHASE_ADDED = 8;
+  static_assert((PHASE_ADDED & (wetagg::ContactSolver::WARM_ANY | wetagg::ContactSolver::PHASE_GHOSTS |
+                                wetagg::ContactSolver::PHASE_SHARED)) == 0,
                 "the phase loop's flags share one int");
   void warm_start(int nlocal, int flags);
   bool solve_contacts(int nlocal, int nall, double accept, bool phase_ghosts);

@@ -169,3 +169,26 @@ timestep {dt}
 {extra_setup}
 {run}
 """
+
+
+def turning_cluster(sweeps=1000):
+    """A round 2D cluster of 96 touching unit disks in a 24 x 24 periodic box, turning slowly
+    (velocities of a rigid rotation plus a random part, e = 0.5), with the contact solver at
+    tolerance 1e-10: the lines from the box to the time step (no styles beyond the pair
+    style). With a binder's drag it stays nearly rigid, so the step's fastest approach is
+    tiny and the tolerance reaches down to the rounding of the velocities."""
+    return f"""region box prism -12 12 -12 12 -0.5 0.5 0 0 0 units box
+create_box 1 box
+region ball sphere 0 0 0 5.6 units box
+lattice sq 1.0 origin 0.5 0.5 0
+create_atoms 1 region ball
+set group all diameter 1.0
+set group all mass 1.0
+pair_style hard/overlap tolerance 1e-10 sweeps {sweeps}
+pair_coeff * * 0.5
+velocity all create 1.0 5511 dist gaussian mom yes rot yes loop geom
+variable sx atom -0.3*y
+variable sy atom 0.3*x
+velocity all set v_sx v_sy NULL sum yes
+timestep 0.0078125
+"""

@@ -330,13 +330,14 @@ void ContactSolver::sweep(const double *const *v, double *dv, const double *inv_
   }
 }
 
-int ContactSolver::phase_flags(int nowned) const
+int ContactSolver::phase_flags(int nowned, const char *shared) const
 {
   int flags = 0;
   for (std::size_t k = next_phase_; k < contacts_.size(); ++k) {
     const Contact &c = contacts_[k];
-    if (c.i >= nowned || c.j >= nowned) flags |= PHASE_GHOSTS;
+    if (c.i >= nowned || c.j >= nowned) flags |= PHASE_GHOSTS | PHASE_SHARED;
     if (warm_ && c.hint > 0.0) flags |= WARM_ANY;
+    if (shared && ((c.i < nowned && shared[c.i]) || (c.j < nowned && shared[c.j]))) flags |= PHASE_SHARED;
   }
   return flags;
 }
@@ -372,7 +373,7 @@ int ContactSolver::worst_contact(const double *const *v, const double *dv, doubl
       const Hot &h = hot_[q];
       // g - target from the phase's constant part and the increments
       const double off = h.base + (planar_ ? increment_normal<2>(h, dv) : increment_normal<3>(h, dv));
-      const double miss = h.impulse > 0.0 ? std::fabs(off) : std::max(0.0, -off);
+      const double miss = ximp_[q] > 0.0 ? std::fabs(off) : std::max(0.0, -off);
       if (miss > violation) {
         violation = miss;
         worst = coupled_[q];
@@ -392,8 +393,9 @@ int ContactSolver::worst_contact(const double *const *v, const double *dv, doubl
 }
 
 void ContactSolver::apgd_begin(const double *const *v, const double *dvx, double *dvy, int nall,
-                               const double *inv_mass)
+                               const double *inv_mass, bool all_rows)
 {
+  ximp_.resize(coupled_.size());
   yimp_.resize(coupled_.size());
   xnew_.resize(coupled_.size());
   hot_.resize(coupled_.size());
@@ -414,7 +416,7 @@ void ContactSolver::apgd_begin(const double *const *v, const double *dvx, double
     h.base = (vi[0] - vj[0]) * c.n[0] + (vi[1] - vj[1]) * c.n[1] + (vi[2] - vj[2]) * c.n[2] - c.target;
     h.inv_i = inv_mass[c.i];
     h.inv_j = inv_mass[c.j];
-    h.impulse = c.impulse;
+    ximp_[q] = c.impulse;
     yimp_[q] = c.impulse;
     for (const int p : {c.i, c.j})
       if (!seen_[p]) {
@@ -422,11 +424,16 @@ void ContactSolver::apgd_begin(const double *const *v, const double *dvx, double
         touched_.push_back(p);
       }
   }
-  for (const int p : touched_) {
+  before_.resize(3 * touched_.size());
+  for (std::size_t t = 0; t < touched_.size(); ++t) {
+    const int p = touched_[t];
     seen_[p] = 0;
-    // the iterations read the increments of these particles only
-    for (int d = 0; d < 3; ++d) dvy[3 * p + d] = dvx[3 * p + d];
+    for (int d = 0; d < 3; ++d) before_[3 * t + d] = dvy[3 * p + d] = dvx[3 * p + d];
   }
+  // a ghost's row comes from its owner, which may hold the ghost's pair outside its own
+  // coupled set (an isolated pair there): every row must then start current
+  if (all_rows)
+    for (int d = 0; d < 3 * nall; ++d) dvy[d] = dvx[d];
   theta_ = 1.0;
   hot_current_ = true;
 }
@@ -434,7 +441,7 @@ void ContactSolver::apgd_begin(const double *const *v, const double *dvx, double
 void ContactSolver::apgd_end()
 {
   if (!hot_current_) return;
-  for (std::size_t q = 0; q < hot_.size(); ++q) contacts_[coupled_[q]].impulse = hot_[q].impulse;
+  for (std::size_t q = 0; q < hot_.size(); ++q) contacts_[coupled_[q]].impulse = ximp_[q];
   hot_current_ = false;
 }
 
@@ -455,7 +462,7 @@ double ContactSolver::gradient_step(const double *dvy, int nowned)
     const double grad = h.base + increment_normal<D>(h, dvy);
     xnew_[q] = std::max(0.0, yimp_[q] - h.wmu * grad);
     const double share = (h.i < nowned && h.j < nowned) ? 1.0 : 0.5;
-    restart += share * grad * (xnew_[q] - h.impulse);
+    restart += share * grad * (xnew_[q] - ximp_[q]);
   }
   return restart;
 }
@@ -482,15 +489,11 @@ void ContactSolver::advance(double restart_sum, double *dvx, double *dvy, int no
   }
   // y = x_new + beta (x_new - x_old), so dvy = dvx_new + beta (dvx_new - dvx_old) per
   // particle: one pass over the touched particles instead of a second spread over the pairs
-  if (beta != 0.0) {
-    before_.resize(D * touched_.size());
-    for (std::size_t t = 0; t < touched_.size(); ++t)
-      for (int d = 0; d < D; ++d) before_[D * t + d] = dvx[3 * touched_[t] + d];
-  }
+  // (before_ holds the owned rows of dvx as the last iteration, or apgd_begin, left them)
   for (std::size_t q = 0; q < hot_.size(); ++q) {
-    Hot &h = hot_[q];
-    const double step = xnew_[q] - h.impulse;
-    h.impulse = xnew_[q];
+    const Hot &h = hot_[q];
+    const double step = xnew_[q] - ximp_[q];
+    ximp_[q] = xnew_[q];
     yimp_[q] = xnew_[q] + beta * step;
     if (step == 0.0) continue;
     spread<D>(dvx, h.i, h.j, h.n, step * h.inv_i, step * h.inv_j, nowned);
@@ -500,7 +503,8 @@ void ContactSolver::advance(double restart_sum, double *dvx, double *dvy, int no
     if (p >= nowned) continue;
     for (int d = 0; d < D; ++d) {
       const double now = dvx[3 * p + d];
-      dvy[3 * p + d] = beta == 0.0 ? now : now + beta * (now - before_[D * t + d]);
+      dvy[3 * p + d] = beta == 0.0 ? now : now + beta * (now - before_[3 * t + d]);
+      before_[3 * t + d] = now;
     }
   }
 }

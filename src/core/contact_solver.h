@@ -158,8 +158,10 @@ class ContactSolver {
   // one: the same entries until the next activate): PHASE_GHOSTS if a pair has a particle at
   // or above nowned (only then does any rank need its ghosts' coupling sums, or the warm
   // start's increments, from their owners), WARM_ANY if the warm start is on and a pair has
-  // a hint. One reduction (bitwise or) over ranks serves both.
-  int phase_flags(int nowned) const;
+  // a hint, PHASE_SHARED if a pair has a ghost or an owned particle marked in 'shared' (one
+  // that other ranks or periodic images hold as a ghost: only then does the phase change
+  // increments that any ghost copies). One reduction (bitwise or) over ranks serves all.
+  int phase_flags(int nowned, const char *shared = nullptr) const;
   // The coupled pair that misses its target most (an index into contacts(), -1 if none),
   // with its miss in 'violation': which atoms to name when a solve does not converge.
   int worst_contact(const double *const *v, const double *dv, double &violation) const;
@@ -169,12 +171,15 @@ class ContactSolver {
   // dense agglomerate, a dense granular flow). Start after the first sweep; each
   // iteration is gradient_step (local; its return value summed over ranks), then
   // advance with that global sum. dvx: increments of the current impulses, dvy: of the
-  // extrapolated ones (both 3 per particle; the rows of the coupled pairs' particles are
-  // the ones read and written: dvy must be current on those, ghosts included, before
-  // gradient_step, dvx only for residual()). v: the velocities at the start of the step, as
-  // for sweep; apgd_begin reads them once (they do not change while a phase iterates).
+  // extrapolated ones (both 3 per particle; dvy must be current, ghosts included, on the
+  // coupled pairs' particles before gradient_step, dvx only for residual()). apgd_begin
+  // sets dvy from dvx on those particles, and on all nall rows with all_rows, which is
+  // needed wherever the iterations exchange ghosts' rows: an owner may not couple a pair
+  // that another rank or image does, so its row must start current too. v: the velocities
+  // at the start of the step, as for sweep; apgd_begin reads them once (they do not change
+  // while a phase iterates).
   void apgd_begin(const double *const *v, const double *dvx, double *dvy, int nall,
-                  const double *inv_mass);
+                  const double *inv_mass, bool all_rows = true);
   double apgd_gradient_step(const double *dvy, int nowned);
   void apgd_advance(double restart_sum, double *dvx, double *dvy, int nowned);
   // Ends the iterations: the impulses, kept in their contiguous copy while they run, go
@@ -196,7 +201,7 @@ class ContactSolver {
   // this rank's shares of h.(target - g) and h.A h; with the sums over ranks, warm_apply
   // sets the impulses and adds their increments to dv (owned rows; dv then goes to the
   // ghosts). warm_start does all of it on one rank (no ghosts).
-  enum { WARM_ANY = 1, PHASE_GHOSTS = 2 };
+  enum { WARM_ANY = 1, PHASE_GHOSTS = 2, PHASE_SHARED = 4 };
   void set_warm_start(bool on) { warm_ = on; }
   void warm_direction(const double *inv_mass, double *u, int nowned) const;
   void warm_terms(const double *const *v, const double *dv, const double *u, int nowned,
@@ -226,7 +231,8 @@ class ContactSolver {
   std::size_t next_phase_ = 0;
   std::vector<int> coupled_;        // pairs sharing a particle with another pair
   std::vector<double> change_;      // impulse changes of one sweep
-  std::vector<double> yimp_, xnew_;  // extrapolated and projected impulses (APGD)
+  std::vector<double> ximp_, yimp_, xnew_;  // impulses of the coupled pairs while the APGD iterations
+                                           // run, their extrapolation and projected step
   struct Watch {                    // an entry that speaks for its pair, as activate() scans it
     int entry, i, j;
     bool network;
@@ -244,10 +250,10 @@ class ContactSolver {
     int i, j;
     double n[3], wmu;
     double base;                    // normal relative velocity at the step's start, less the target
-    double inv_i, inv_j, impulse;
+    double inv_i, inv_j;
   };
   std::vector<Hot> hot_;
-  std::vector<double> before_;      // advance(): increments of the touched particles before it
+  std::vector<double> before_;      // advance(): increments of the touched particles before it (3 each)
   template <int D>
   static double increment_normal(const Hot &h, const double *dv);
   // the iterations over D components: 2 where every normal has n[2] == 0 (planar_: 2D),
@@ -274,7 +280,7 @@ class ContactSolver {
   std::vector<int> marked_;
   double theta_ = 1.0;
   bool warm_ = false;
-  bool hot_current_ = false;        // between apgd_begin and apgd_end: hot_ holds the impulses
+  bool hot_current_ = false;        // between apgd_begin and apgd_end: ximp_ holds the impulses
 };
 
 }    // namespace wetagg

@@ -27,11 +27,16 @@ time steps as ||u_dt - u_ref|| / ||u_ref||.
    4.5. Without 'forces yes' the drag's velocity change is added after the bridge solve and
    drifts undamped: E - 1 at dt/tau 36 is 39 % above its value at 4.5 (reported). With
    'forces yes' and 'centripetal yes', asserted within 3 % at every dt/tau (session 14:
-   1.0 %, 0.5 %, 0.2 %).
+   1.0 %, 0.5 %, 0.2 % for E). Asserted on the gyration aspect ratio (compute agglomerate
+   (11)), E reported: E is the farthest pair of the round lattice, and several pairs are
+   nearly as far, so round-off can hand the title to another pair. Session 17 met it: at
+   dt/tau 4.5 two solver builds gave E = 1.01920 and 1.01655 (orientations 22.9 and 6.8
+   degrees) for trajectories whose aspect ratios agree to 12 digits, and the same happened
+   with the older build at tolerance 0.9e-8 instead of 1e-8.
 5. The same flow with the lattice also pushed towards its centre (in.flow -var press 0.8), so
    that the shear meets contacts under load, as the granular pressure loads them in the Table
    2 deck; with forces, centripetal and speculative yes, asserted within 3 % at every dt/tau
-   (session 16: 0.35 % at 36).
+   (session 16: 0.35 % at 36 for E; asserted on the aspect ratio, as in 4).
 doc/validation.md ("Where the time-step dependence comes from") uses these numbers.
 
   python3 tests/deck/test_bridge_kick.py
@@ -110,6 +115,7 @@ c.check(all(speculative[dt] < 0.04 and speculative[dt] < touching[dt] / 5 for dt
 
 
 def flow_elongation(extra, dt):
+    """E (farthest pair) and the gyration aspect ratio after 5 strain units."""
     variables = {"dt": dt}
     variables.update(extra)
     out, _ = run_ok(FLOW, variables=variables)
@@ -117,20 +123,29 @@ def flow_elongation(extra, dt):
     words = line.split()
     c.check("atoms 317" in line and float(words[words.index("time") + 1]) == 5004.0,
             f"flow {extra} dt {dt}: 317 disks, 5 strain units")
-    return float(words[words.index("E") + 1])
+    return float(words[words.index("E") + 1]), float(words[words.index("aspect") + 1])
+
+
+def relative_to_finest(values):
+    ref = values[STEPS[-1]]
+    return {dt: abs(values[dt] - ref) / ref for dt in STEPS[:-1]}
 
 
 for name, extra, bound in (("forces no", {}, None),
                            ("forces yes, centripetal yes", {"forces": "yes", "centripetal": "yes"}, 0.03),
                            ("compressed (press 0.8), forces, centripetal and speculative yes",
                             {"press": 0.8, "forces": "yes", "centripetal": "yes", "speculative": "yes"}, 0.03)):
-    e1 = {dt: flow_elongation(extra, dt) - 1.0 for dt in STEPS}
-    ref = e1[STEPS[-1]]
-    rel = {dt: abs(e1[dt] - ref) / ref for dt in STEPS[:-1]}
+    shapes = {dt: flow_elongation(extra, dt) for dt in STEPS}
+    e1 = {dt: shapes[dt][0] - 1.0 for dt in STEPS}
+    a1 = {dt: shapes[dt][1] - 1.0 for dt in STEPS}
+    rel, rel_a = relative_to_finest(e1), relative_to_finest(a1)
     print(f"REPORT: smooth drag, {name}: E(5) - 1 = " + ", ".join(f"{e1[dt]:.6f} at dt/tau {dt}" for dt in STEPS)
           + "; relative difference from dt/tau 4.5: " + ", ".join(f"{rel[dt]:.4f}" for dt in STEPS[:-1]))
+    print(f"REPORT: smooth drag, {name}: gyration aspect ratio - 1 = "
+          + ", ".join(f"{a1[dt]:.6f} at dt/tau {dt}" for dt in STEPS)
+          + "; relative difference from dt/tau 4.5: " + ", ".join(f"{rel_a[dt]:.4f}" for dt in STEPS[:-1]))
     if bound is not None:
-        c.check(all(r < bound for r in rel.values()),
-                f"smooth drag, {name}: E(5) - 1 within {bound:.0%} of dt/tau 4.5 at every dt/tau "
-                f"({', '.join(f'{r:.4f}' for r in rel.values())})")
+        c.check(all(r < bound for r in rel_a.values()),
+                f"smooth drag, {name}: gyration aspect ratio - 1 after 5 strain units within {bound:.0%} of "
+                f"dt/tau 4.5 at every dt/tau ({', '.join(f'{r:.4f}' for r in rel_a.values())})")
 c.finish()

@@ -1,13 +1,14 @@
 """Numerical faults are reported by atom and step, never passed on as silent garbage:
 a non-finite position or velocity and lost atoms stop the run with an ERROR naming the
 atoms; a pair overlapping beyond 'maxoverlap' and a contact solve that runs out of sweeps
-give WARNINGs naming the atoms and the step (at most 10 of a kind per run). 1 and 2 ranks."""
+give WARNINGs naming the atoms and the step (at most 10 of a kind per run); a tolerance
+below the rounding of the velocities does not count steps as unconverged. 1 and 2 ranks."""
 import os
 import re
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-from wetagg_testlib import PREAMBLE, Checks, gas_deck, run_lmp  # noqa: E402
+from wetagg_testlib import PREAMBLE, Checks, deck_start, gas_deck, run_lmp, turning_cluster  # noqa: E402
 
 c = Checks()
 
@@ -120,6 +121,36 @@ run 40""")
             f"sweeps 2 on a touching lattice ({np_} rank(s)): {len(w)} warnings naming pairs "
             f"(first: step {w[0][0] if w else '?'}, atoms {w[0][1] if w else '?'} and "
             f"{w[0][2] if w else '?'}), {unconverged:.0f} unconverged steps counted")
+
+# 3b. a tolerance below the rounding of the velocities: a slowly turning cluster held by a
+# binder (nearly rigid, so the step's fastest approach is tiny) at tolerance 1e-10. The
+# solver meets its targets to the rounding of the relative velocities, and a miss within
+# that floor counts as met (doc/pair_hard_overlap.rst): no step is unconverged, whatever
+# the budget. (Without the floor 9 to 103 of the 128 steps counted as unconverged, at random
+# where a split run's round-off differs.)
+cluster = f"""{deck_start()}
+{turning_cluster(sweeps=100000)}
+neighbor 0.3 bin
+neigh_modify delay 0 every 1 check yes
+fix shear all deform 1 xy erate 0.5 remap v flip yes
+fix drag all binder/stokes tau 0.02
+fix 2d all enforce2d
+compute coll all pair hard/overlap
+thermo_style custom step c_coll[4] c_coll[5]
+thermo_modify norm no
+thermo 1
+run 128
+"""
+for np_ in (1, 2):
+    rc, out, crashed = run(cluster, np_)
+    rows = [r.split() for r in out.splitlines() if re.match(r"\s+\d+\s+\S+\s+\S+\s*$", r)]
+    rows = [r for r in rows if r[0].isdigit()]
+    sweeps = [float(r[1]) for r in rows[1:]]
+    unconverged = float(rows[-1][2]) if rows else -1
+    c.check(rc == 0 and not crashed and len(rows) == 129 and unconverged == 0 and "not converged" not in out and
+            max(sweeps) < 1000,
+            f"tolerance 1e-10 on a turning binder cluster ({np_} rank(s)): {unconverged:.0f} unconverged steps of "
+            f"{len(rows) - 1}, at most {max(sweeps) if sweeps else -1:.0f} sweeps in a step (budget 100000)")
 
 # 4. an atom that leaves through a fixed boundary: the error names it and the step
 fast = "create_atoms 1 single 2.0 2.0 0.0\ncreate_atoms 1 single 5.0 5.0 0.0\n" \

@@ -62,7 +62,7 @@ import sys
 import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-from wetagg_testlib import PREAMBLE, Checks, read_dump, run_lmp, run_ok, thermo  # noqa: E402
+from wetagg_testlib import PREAMBLE, Checks, read_dump, run_lmp, run_ok, thermo, turning_cluster  # noqa: E402
 
 c = Checks()
 FMT = "%20.15g"
@@ -122,21 +122,7 @@ compute pv all pressure NULL virial
 
 AGG = dict(
     N=64, thermo=16, tol=1e-12, kick=1e-9,
-    build=HEAD.format(cut="", sort="") + """region box prism -12 12 -12 12 -0.5 0.5 0 0 0 units box
-create_box 1 box
-region ball sphere 0 0 0 5.6 units box
-lattice sq 1.0 origin 0.5 0.5 0
-create_atoms 1 region ball
-set group all diameter 1.0
-set group all mass 1.0
-pair_style hard/overlap tolerance 1e-10 sweeps 1000
-pair_coeff * * 0.5
-velocity all create 1.0 5511 dist gaussian mom yes rot yes loop geom
-variable sx atom -0.3*y
-variable sy atom 0.3*x
-velocity all set v_sx v_sy NULL sum yes
-timestep 0.0078125
-""",
+    build=HEAD.format(cut="", sort="") + turning_cluster(),
     styles="""pair_style hard/overlap tolerance 1e-10 sweeps 1000
 neighbor 0.3 bin
 neigh_modify delay 0 every 1 check yes
