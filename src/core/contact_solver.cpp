@@ -232,15 +232,26 @@ void ContactSolver::coupling(int n, std::vector<double> &sums) const
   for (std::size_t k = phase_start_; k < contacts_.size(); ++k)
     for (const int p : {contacts_[k].i, contacts_[k].j})
       if (p < n) std::fill_n(&sums[COUPLING_SUMS * static_cast<std::size_t>(p)], COUPLING_SUMS, 0.0);
+  // in the plane (every n[2] == 0) the z terms are exact zeros: the rows keep the zeros
+  // they were cleared to, bit for bit what adding them would leave
   for (std::size_t k = phase_start_; k < contacts_.size(); ++k) {
     const Contact &c = contacts_[k];
     const double a = std::sqrt(c.mu);
     const double *u = c.n;
     const double terms[COUPLING_SUMS] = {a, a * u[0] * u[0], a * u[1] * u[1], a * u[2] * u[2],
                                          a * u[0] * u[1], a * u[0] * u[2], a * u[1] * u[2]};
-    for (const int p : {c.i, c.j})
-      if (p < n)
-        for (int t = 0; t < COUPLING_SUMS; ++t) sums[COUPLING_SUMS * p + t] += terms[t];
+    for (const int p : {c.i, c.j}) {
+      if (p >= n) continue;
+      double *row = &sums[COUPLING_SUMS * static_cast<std::size_t>(p)];
+      if (planar_) {
+        row[0] += terms[0];
+        row[1] += terms[1];
+        row[2] += terms[2];
+        row[4] += terms[4];
+      } else {
+        for (int t = 0; t < COUPLING_SUMS; ++t) row[t] += terms[t];
+      }
+    }
   }
 }
 
@@ -248,11 +259,15 @@ namespace {
 // Bound on the sum over a particle's other pairs l of sqrt(mu_l) |n.n_l|, from the
 // particle's sums s (coupling()) less pair k's own share a = sqrt(mu_k) (its n.n is 1):
 // by Cauchy-Schwarz, sqrt of (sum a_l)(sum a_l (n.n_l)^2) over the other pairs.
+// In the plane (D = 2, every n[2] == 0) the z terms are exact zeros and are left out (the
+// same value to the bit).
+template <int D>
 double cosine_coupling(const double *s, const double *n, double a)
 {
   const double others = s[0] - a;
-  const double along = s[1] * n[0] * n[0] + s[2] * n[1] * n[1] + s[3] * n[2] * n[2] +
-      2.0 * (s[4] * n[0] * n[1] + s[5] * n[0] * n[2] + s[6] * n[1] * n[2]) - a;
+  const double along = D == 2 ? s[1] * n[0] * n[0] + s[2] * n[1] * n[1] + 2.0 * (s[4] * n[0] * n[1]) - a
+                              : s[1] * n[0] * n[0] + s[2] * n[1] * n[1] + s[3] * n[2] * n[2] +
+          2.0 * (s[4] * n[0] * n[1] + s[5] * n[0] * n[2] + s[6] * n[1] * n[2]) - a;
   if (others <= 0.0 || along <= 0.0) return 0.0;
   return std::min(others, std::sqrt(others * along));
 }
@@ -269,8 +284,9 @@ bool ContactSolver::set_weights(const std::vector<double> &sums, const double *i
     const double root = std::sqrt(c.mu);
     const double *si = &sums[COUPLING_SUMS * static_cast<std::size_t>(c.i)];
     const double *sj = &sums[COUPLING_SUMS * static_cast<std::size_t>(c.j)];
-    const double bound = 1.0 +
-        root * (cosine_coupling(si, c.n, root) * inv_mass[c.i] + cosine_coupling(sj, c.n, root) * inv_mass[c.j]);
+    const double ci = planar_ ? cosine_coupling<2>(si, c.n, root) : cosine_coupling<3>(si, c.n, root);
+    const double cj = planar_ ? cosine_coupling<2>(sj, c.n, root) : cosine_coupling<3>(sj, c.n, root);
+    const double bound = 1.0 + root * (ci * inv_mass[c.i] + cj * inv_mass[c.j]);
     c.weight = 1.0 / bound;
     // coupled: sharing a particle with another pair, whatever the angle
     if (si[0] - root > 1e-12 * root || sj[0] - root > 1e-12 * root) coupled_.push_back(static_cast<int>(k));
