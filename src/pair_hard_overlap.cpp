@@ -678,7 +678,7 @@ bool PairHardOverlap::solve_contacts(int nlocal, int nall, double accept, bool p
   dvy.resize(dv.size());
   solver.apgd_begin(v, dv.data(), dvy.data(), nall, inv_mass.data(), ghosts);
   while (sweeps_done < max_sweeps) {
-    const double part = solver.apgd_gradient_step(dvy.data(), nlocal);
+    const double part = solver.apgd_gradient_step(dv.data(), dvy.data(), nlocal);
     double restart = 0.0;
     MPI_Allreduce(&part, &restart, 1, MPI_DOUBLE, MPI_SUM, world);
     solver.apgd_advance(restart, dv.data(), dvy.data(), nlocal);

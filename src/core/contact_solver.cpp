@@ -413,7 +413,7 @@ void ContactSolver::apgd_begin(const double *const *v, const double *dvx, double
 {
   ximp_.resize(coupled_.size());
   yimp_.resize(coupled_.size());
-  xnew_.resize(coupled_.size());
+  step_.resize(coupled_.size());
   hot_.resize(coupled_.size());
   touched_.clear();
   if (seen_.size() < static_cast<std::size_t>(nall)) seen_.resize(nall, 0);
@@ -461,29 +461,36 @@ void ContactSolver::apgd_end()
   hot_current_ = false;
 }
 
-double ContactSolver::apgd_gradient_step(const double *dvy, int nowned)
+double ContactSolver::apgd_gradient_step(double *dvx, const double *dvy, int nowned)
 {
-  return planar_ ? gradient_step<2>(dvy, nowned) : gradient_step<3>(dvy, nowned);
+  return planar_ ? gradient_step<2>(dvx, dvy, nowned) : gradient_step<3>(dvx, dvy, nowned);
 }
 
 template <int D>
-double ContactSolver::gradient_step(const double *dvy, int nowned)
+double ContactSolver::gradient_step(double *dvx, const double *dvy, int nowned)
 {
-  // projected, diagonally preconditioned gradient step from the extrapolated impulses;
-  // the return value (restart test grad . (x_new - x_old)) counts a pair seen twice (with
-  // a non-owned copy) half each time, so its sum over ranks is the same everywhere
+  // projected, diagonally preconditioned gradient step from the extrapolated impulses,
+  // applied at once to the increments of the impulses (dvx: the step does not depend on
+  // the restart test, only the extrapolation does); the return value (restart test
+  // grad . (x_new - x_old)) counts a pair seen twice (with a non-owned copy) half each
+  // time, so its sum over ranks is the same everywhere
   double restart = 0.0;
   for (std::size_t q = 0; q < hot_.size(); ++q) {
     const Hot &h = hot_[q];
     const double grad = h.base + increment_normal<D>(h, dvy);
-    xnew_[q] = std::max(0.0, yimp_[q] - h.wmu * grad);
+    const double next = std::max(0.0, yimp_[q] - h.wmu * grad);
+    const double step = next - ximp_[q];
     const double share = (h.i < nowned && h.j < nowned) ? 1.0 : 0.5;
-    restart += share * grad * (xnew_[q] - ximp_[q]);
+    restart += share * grad * step;
+    ximp_[q] = next;
+    step_[q] = step;    // kept for the extrapolation (advance)
+    if (step == 0.0) continue;
+    spread<D>(dvx, h.i, h.j, h.n, step * h.inv_i, step * h.inv_j, nowned);
   }
   return restart;
 }
 
-void ContactSolver::apgd_advance(double restart_sum, double *dvx, double *dvy, int nowned)
+void ContactSolver::apgd_advance(double restart_sum, const double *dvx, double *dvy, int nowned)
 {
   if (planar_)
     advance<2>(restart_sum, dvx, dvy, nowned);
@@ -492,7 +499,7 @@ void ContactSolver::apgd_advance(double restart_sum, double *dvx, double *dvy, i
 }
 
 template <int D>
-void ContactSolver::advance(double restart_sum, double *dvx, double *dvy, int nowned)
+void ContactSolver::advance(double restart_sum, const double *dvx, double *dvy, int nowned)
 {
   double beta = 0.0;
   if (restart_sum > 0.0) {
@@ -503,17 +510,11 @@ void ContactSolver::advance(double restart_sum, double *dvx, double *dvy, int no
     beta = theta_ * (1.0 - theta_) / (t2 + next);
     theta_ = next;
   }
-  // y = x_new + beta (x_new - x_old), so dvy = dvx_new + beta (dvx_new - dvx_old) per
-  // particle: one pass over the touched particles instead of a second spread over the pairs
-  // (before_ holds the owned rows of dvx as the last iteration, or apgd_begin, left them)
-  for (std::size_t q = 0; q < hot_.size(); ++q) {
-    const Hot &h = hot_[q];
-    const double step = xnew_[q] - ximp_[q];
-    ximp_[q] = xnew_[q];
-    yimp_[q] = xnew_[q] + beta * step;
-    if (step == 0.0) continue;
-    spread<D>(dvx, h.i, h.j, h.n, step * h.inv_i, step * h.inv_j, nowned);
-  }
+  // y = x_new + beta (x_new - x_old)
+  for (std::size_t q = 0; q < hot_.size(); ++q) yimp_[q] = ximp_[q] + beta * step_[q];
+  // so dvy = dvx_new + beta (dvx_new - dvx_old) per particle: one pass over the touched
+  // particles instead of a second spread over the pairs (before_ holds the owned rows of
+  // dvx as the last iteration, or apgd_begin, left them)
   for (std::size_t t = 0; t < touched_.size(); ++t) {
     const int p = touched_[t];
     if (p >= nowned) continue;

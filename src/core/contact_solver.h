@@ -169,8 +169,9 @@ class ContactSolver {
   // Accelerated projected gradient (Nesterov, with adaptive restart) on the coupled pairs,
   // which converges in far fewer passes than Jacobi sweeps when clusters are large (a
   // dense agglomerate, a dense granular flow). Start after the first sweep; each
-  // iteration is gradient_step (local; its return value summed over ranks), then
-  // advance with that global sum. dvx: increments of the current impulses, dvy: of the
+  // iteration is gradient_step (local: the projected step, applied to the impulses and
+  // dvx; its return value summed over ranks), then advance with that global sum (the
+  // extrapolation, dvy). dvx: increments of the current impulses, dvy: of the
   // extrapolated ones (both 3 per particle; dvy must be current, ghosts included, on the
   // coupled pairs' particles before gradient_step, dvx only for residual()). apgd_begin
   // sets dvy from dvx on those particles, and on all nall rows with all_rows, which is
@@ -180,8 +181,8 @@ class ContactSolver {
   // while a phase iterates).
   void apgd_begin(const double *const *v, const double *dvx, double *dvy, int nall,
                   const double *inv_mass, bool all_rows = true);
-  double apgd_gradient_step(const double *dvy, int nowned);
-  void apgd_advance(double restart_sum, double *dvx, double *dvy, int nowned);
+  double apgd_gradient_step(double *dvx, const double *dvy, int nowned);
+  void apgd_advance(double restart_sum, const double *dvx, double *dvy, int nowned);
   // Ends the iterations: the impulses, kept in their contiguous copy while they run, go
   // back to contacts(). Call it before reading contacts() after apgd_begin (set_weights,
   // activate and displacements call it themselves; a second call does nothing).
@@ -231,8 +232,8 @@ class ContactSolver {
   std::size_t next_phase_ = 0;
   std::vector<int> coupled_;        // pairs sharing a particle with another pair
   std::vector<double> change_;      // impulse changes of one sweep
-  std::vector<double> ximp_, yimp_, xnew_;  // impulses of the coupled pairs while the APGD iterations
-                                           // run, their extrapolation and projected step
+  std::vector<double> ximp_, yimp_, step_;  // impulses of the coupled pairs while the APGD iterations
+                                           // run, their extrapolation and last projected step
   struct Watch {                    // an entry that speaks for its pair, as activate() scans it
     int entry, i, j;
     bool network;
@@ -258,8 +259,8 @@ class ContactSolver {
   static double increment_normal(const Hot &h, const double *dv);
   // the iterations over D components: 2 where every normal has n[2] == 0 (planar_: 2D),
   // which skips terms that are exact zeros (the same arithmetic, bit for bit)
-  template <int D> double gradient_step(const double *dvy, int nowned);
-  template <int D> void advance(double restart_sum, double *dvx, double *dvy, int nowned);
+  template <int D> double gradient_step(double *dvx, const double *dvy, int nowned);
+  template <int D> void advance(double restart_sum, const double *dvx, double *dvy, int nowned);
   bool planar_ = true;              // every entry and candidate since clear() lies in xy
   std::vector<double> warm_u_;      // warm_start(): M^-1 J^T h
   // set_skip_unmoved: the particles marked as moved since activate() last looked (moved_

@@ -87,7 +87,7 @@ Result resolve(const State &s, double tol, bool warm, bool skip_unmoved = false)
       solver.apgd_begin(vp.data(), dv.data(), dvy.data(), n, inv.data());
       bool met = false;
       while (!met && out.iterations < budget) {
-        const double restart = solver.apgd_gradient_step(dvy.data(), n);
+        const double restart = solver.apgd_gradient_step(dv.data(), dvy.data(), n);
         solver.apgd_advance(restart, dv.data(), dvy.data(), n);
         ++out.iterations;
         if (out.iterations % 4 == 0) met = solver.residual(vp.data(), dv.data()) <= accept;
