@@ -22,9 +22,14 @@ the paper's Figure 6 case; the paper's drag gives E(100) 1.003 there: tools/run_
 so the time-step dependence is of the deformation's rate, not of whether it happens.
 
 With --var reach 0.3 (pair_style hard/overlap reach: pushes cross small gaps within a step)
-the differences stay within the tolerance (session 16, 3 seeds every 5 strain units to 40:
-largest 2.7 combined standard errors on LAMMPS 2021, 1.2 on the newest every 10), and
---assert makes that a check: ctest regression_bridges_f_reach.
+the differences are smaller (session 16, 3 seeds every 5 strain units to 40: largest 2.7
+combined standard errors on LAMMPS 2021, 1.2 on the newest every 10), but three seeds
+resolve that only marginally: with session 17's trajectories the newest LAMMPS missed at
+strain 10 (+0.0131, 5.3 combined standard errors, one mean's standard error 0.0010 from three
+seeds that happened to agree). Eight seeds meet it at every strain on both versions (largest
+2.1 and 1.9), yet on the newest all eight paired differences at strain 10 are positive
+(+0.015 on average): a dependence of about half the paper's step's remains. So ctest
+regression_bridges_f_reach reports it too; --assert makes it a check.
 
   python3 tests/regression/bridges_f.py [--seeds 20011 31337 777] [--strain 40] [--every 10]
                                        [--var NAME VALUE ...] [--assert]
