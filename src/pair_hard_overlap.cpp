@@ -501,9 +501,9 @@ bool PairHardOverlap::solve_step(int nlocal, int nall, double &fastest)
     for (int k = 0; k < 3; ++k) largest_local[1] = MAX(largest_local[1], fabs(v[i][k]));
   MPI_Allreduce(largest_local, largest, 2, MPI_DOUBLE, MPI_MAX, world);
   fastest = largest[0];
-  const double floor = ROUNDOFF * largest[1];
-  const double accept = MAX(tolerance * fastest, floor);
-  const double threshold = MAX(MAX(activation, tolerance) * fastest, floor);
+  const double rounding = ROUNDOFF * largest[1];
+  const double accept = MAX(tolerance * fastest, rounding);
+  const double threshold = MAX(MAX(activation, tolerance) * fastest, rounding);
   sweeps_done = 0;
   bool converged = true;
   // flags of the phase about to be solved, or'ed over ranks (ContactSolver::phase_flags);

@@ -387,9 +387,9 @@ int ContactSolver::worst_contact(const double *const *v, const double *dv, doubl
     // during the accelerated iterations: the same numbers from their contiguous copy
     for (std::size_t q = 0; q < hot_.size(); ++q) {
       const Hot &h = hot_[q];
-      // g - target from the phase's constant part and the increments
+      // g - target from the phase's constant part and the increments (so target 0 here)
       const double off = h.base + (planar_ ? increment_normal<2>(h, dv) : increment_normal<3>(h, dv));
-      const double miss = ximp_[q] > 0.0 ? std::fabs(off) : std::max(0.0, -off);
+      const double miss = ContactSolver::violation(ximp_[q], 0.0, off);
       if (miss > violation) {
         violation = miss;
         worst = coupled_[q];
@@ -444,12 +444,15 @@ void ContactSolver::apgd_begin(const double *const *v, const double *dvx, double
   for (std::size_t t = 0; t < touched_.size(); ++t) {
     const int p = touched_[t];
     seen_[p] = 0;
-    for (int d = 0; d < 3; ++d) before_[3 * t + d] = dvy[3 * p + d] = dvx[3 * p + d];
+    for (int d = 0; d < 3; ++d) before_[3 * t + d] = dvx[3 * p + d];
   }
   // a ghost's row comes from its owner, which may hold the ghost's pair outside its own
-  // coupled set (an isolated pair there): every row must then start current
+  // coupled set (an isolated pair there): every row must then start current, else the
+  // touched particles' rows are the ones the iterations read
   if (all_rows)
-    for (int d = 0; d < 3 * nall; ++d) dvy[d] = dvx[d];
+    std::copy(dvx, dvx + 3 * static_cast<std::size_t>(nall), dvy);
+  else
+    for (const int p : touched_) std::copy(dvx + 3 * p, dvx + 3 * p + 3, dvy + 3 * p);
   theta_ = 1.0;
   hot_current_ = true;
 }
