@@ -50,7 +50,11 @@ bool ContactSolver::add(int i, int j, const double *n, double arm, double since,
   c.impulse = 0.0;
   c.hint = 0.0;
   planar_ = planar_ && c.n[2] == 0.0;
-  current_.push_back(watch(c, static_cast<int>(contacts_.size())));
+  const int slot = static_cast<int>(slots_.size());
+  slots_.push_back(Watch{static_cast<int>(contacts_.size()), i, j, static_cast<int>(order_.size()), network,
+                         false, {c.n[0], c.n[1], c.n[2]}, 0.0});
+  order_.push_back(slot);
+  if (network) network_slots_.push_back(slot);
   contacts_.push_back(c);
   return true;
 }
@@ -75,7 +79,11 @@ void ContactSolver::add_candidate(int i, int j, const double *n, double arm, dou
   c.g0 = 0.0;
   c.allow = allow;
   planar_ = planar_ && c.n[2] == 0.0;
-  waiting_.push_back(watch(c, static_cast<int>(candidates_.size())));
+  const int slot = static_cast<int>(slots_.size());
+  const int index = static_cast<int>(candidates_.size());
+  slots_.push_back(Watch{index, i, j, index, network, true, {c.n[0], c.n[1], c.n[2]}, allow});
+  candidate_slot_.push_back(slot);
+  if (network) network_slots_.push_back(slot);
   candidates_.push_back(c);
 }
 
@@ -92,11 +100,51 @@ void ContactSolver::mark_phase_particles()
 
 bool ContactSolver::network_pushed(const double *const *v, const double *dv, double threshold) const
 {
-  for (const Watch &w : current_)
-    if (w.network && !unmoved(w.i, w.j) && relative_normal(w.i, w.j, w.n, v, dv) < -threshold) return true;
-  for (const Watch &w : waiting_)
-    if (w.network && !unmoved(w.i, w.j) && relative_normal(w.i, w.j, w.n, v, dv) < -threshold) return true;
+  // the network pairs that the last look left unpushed and whose particles have not moved
+  // since cannot be pushed now (see set_skip_unmoved)
+  auto pushed = [&](const Watch &w) {
+    return w.network && relative_normal(w.i, w.j, w.n, v, dv) < -threshold;
+  };
+  if (!skip_unmoved_ || !looked_ || !adjacency_built_) {
+    for (const int s : network_slots_)
+      if (pushed(slots_[s])) return true;
+    return false;
+  }
+  const int particles = static_cast<int>(adjacency_start_.size()) - 1;
+  for (const int p : marked_) {
+    if (p >= particles) continue;
+    for (int a = adjacency_start_[p]; a < adjacency_start_[p + 1]; ++a)
+      if (pushed(slots_[adjacency_[a]])) return true;
+  }
   return false;
+}
+
+void ContactSolver::build_adjacency()
+{
+  int particles = 0;
+  for (const Watch &w : slots_) particles = std::max(particles, std::max(w.i, w.j) + 1);
+  adjacency_start_.assign(static_cast<std::size_t>(particles) + 1, 0);
+  for (const Watch &w : slots_) {
+    ++adjacency_start_[w.i + 1];
+    ++adjacency_start_[w.j + 1];
+  }
+  for (int p = 0; p < particles; ++p) adjacency_start_[p + 1] += adjacency_start_[p];
+  adjacency_.resize(adjacency_start_[particles]);
+  std::vector<int> &fill = joined_slots_;    // scratch here
+  fill.assign(adjacency_start_.begin(), adjacency_start_.end() - 1);
+  for (int s = 0; s < static_cast<int>(slots_.size()); ++s) {
+    adjacency_[fill[slots_[s].i]++] = s;
+    adjacency_[fill[slots_[s].j]++] = s;
+  }
+  fill.clear();
+  adjacency_built_ = true;
+}
+
+inline void ContactSolver::mark_slot(int s)
+{
+  const Watch &w = slots_[s];
+  unsigned long long *bits = w.waiting ? candidate_bits_.data() : key_bits_.data();
+  bits[w.key >> 6] |= 1ULL << (w.key & 63);
 }
 
 int ContactSolver::activate(const double *const *v, const double *dv, double threshold,
@@ -106,9 +154,17 @@ int ContactSolver::activate(const double *const *v, const double *dv, double thr
   const std::size_t solved = contacts_.size();
   std::vector<int> &joined = spare_;    // the new entries' indices, in the order they are made
   joined.clear();
-  // (push_back copies a record of contacts_ itself correctly, also where it reallocates)
-  auto collide_again = [&](const Contact &record, double g) {
-    contacts_.push_back(record);
+  joined_slots_.clear();
+  // a network pair joins the new phase with its whole network, or with the others pushed
+  // (a pair short of contact only once it approaches faster than its 'allow'; for every
+  // other pair allow is 0 and the test is g < -threshold, threshold >= 0)
+  auto consider = [&](int s) {
+    const Watch &w = slots_[s];
+    const double g = relative_normal(w.i, w.j, w.n, v, dv);
+    if (!((whole_network && w.network) || g < -std::max(threshold, w.allow))) return;
+    // (push_back copies a record of contacts_ itself correctly, also where it reallocates)
+    if (!w.waiting) contacts_[w.entry].later = true;
+    contacts_.push_back(w.waiting ? candidates_[w.entry] : contacts_[w.entry]);
     Contact &c = contacts_.back();
     c.hint = warm_ ? c.impulse : 0.0;    // a candidate's impulse is 0
     c.g0 = g;
@@ -118,47 +174,44 @@ int ContactSolver::activate(const double *const *v, const double *dv, double thr
     c.weight = 1.0;
     c.later = false;
     joined.push_back(static_cast<int>(contacts_.size()) - 1);
+    joined_slots_.push_back(s);
   };
-  // a network pair joins the new phase with its whole network, or with the others pushed
-  // (a pair short of contact only once it approaches faster than its 'allow'; for every
-  // other pair allow is 0 and the test is g < -threshold, threshold >= 0)
-  auto joins = [&](const Watch &w, double g) {
-    return (whole_network && w.network) || g < -std::max(threshold, w.allow);
-  };
-  // only the newest entry of a pair speaks for it: current_ lists those, ascending, so the
-  // pairs that collide again are appended in the order of their earlier entries (the scan
-  // reads the compact copies in current_; the records only of the pairs that join)
-  // (the entries that stay close up in place, copied only once one before them has left)
-  std::size_t stay = 0;
-  for (std::size_t q = 0; q < current_.size(); ++q) {
-    const Watch &w = current_[q];
-    // (a network pair joins a whole-network phase whatever its velocity)
-    const bool look = (whole_network && w.network) || !unmoved(w.i, w.j);
-    const double g = look ? relative_normal(w.i, w.j, w.n, v, dv) : 0.0;
-    if (look && joins(w, g)) {
-      contacts_[w.entry].later = true;
-      collide_again(contacts_[w.entry], g);
-    } else {
-      if (stay != q) current_[stay] = w;
-      ++stay;
-    }
+  // the solved pairs in the order of their newest entries, then the candidates in theirs:
+  // the pairs that collide again are appended in that order
+  if (!skip_unmoved_ || !looked_) {
+    // every pair
+    for (std::size_t key = 0; key < order_.size(); ++key)
+      if (slots_[order_[key]].key == static_cast<int>(key)) consider(order_[key]);    // (a newer key: later)
+    for (const int s : candidate_slot_)
+      if (slots_[s].waiting) consider(s);
+  } else {
+    // only the pairs with a particle whose increments changed since the last look (the
+    // others keep the velocity they had then, which did not make them join), and in a
+    // whole-network phase every network pair; each marked once in the bits of its place
+    if (!adjacency_built_) build_adjacency();
+    key_bits_.assign((order_.size() + 63) / 64, 0ULL);
+    candidate_bits_.assign((candidate_slot_.size() + 63) / 64, 0ULL);
+    const int particles = static_cast<int>(adjacency_start_.size()) - 1;
+    for (const int p : marked_)
+      if (p < particles)
+        for (int a = adjacency_start_[p]; a < adjacency_start_[p + 1]; ++a) mark_slot(adjacency_[a]);
+    if (whole_network)
+      for (const int s : network_slots_) mark_slot(s);
+    for (std::size_t word = 0; word < key_bits_.size(); ++word)
+      for (unsigned long long bits = key_bits_[word]; bits; bits &= bits - 1)
+        consider(order_[64 * word + __builtin_ctzll(bits)]);
+    for (std::size_t word = 0; word < candidate_bits_.size(); ++word)
+      for (unsigned long long bits = candidate_bits_[word]; bits; bits &= bits - 1)
+        consider(candidate_slot_[64 * word + __builtin_ctzll(bits)]);
   }
-  current_.resize(stay);
-  // the candidates likewise, from their compact copies in waiting_ (the records stay put)
-  std::size_t keep = 0;
-  for (std::size_t q = 0; q < waiting_.size(); ++q) {
-    const Watch &w = waiting_[q];
-    const bool look = (whole_network && w.network) || !unmoved(w.i, w.j);
-    const double g = look ? relative_normal(w.i, w.j, w.n, v, dv) : 0.0;
-    if (look && joins(w, g)) {
-      collide_again(candidates_[w.entry], g);
-    } else {
-      if (keep != q) waiting_[keep] = w;
-      ++keep;
-    }
+  // the joined pairs now speak through their new entries, in the order those were made
+  for (std::size_t q = 0; q < joined.size(); ++q) {
+    Watch &w = slots_[joined_slots_[q]];
+    w.entry = joined[q];
+    w.waiting = false;
+    w.key = static_cast<int>(order_.size());
+    order_.push_back(joined_slots_[q]);
   }
-  waiting_.resize(keep);
-  for (const int k : joined) current_.push_back(watch(contacts_[k], k));    // all above the others
   next_phase_ = solved;
   forget_moved();
   looked_ = true;
@@ -304,11 +357,6 @@ inline double ContactSolver::normal_velocity(const Contact &c, const double *con
                                              const double *dv) const
 {
   return relative_normal(c.i, c.j, c.n, v, dv);
-}
-
-ContactSolver::Watch ContactSolver::watch(const Contact &c, int entry)
-{
-  return Watch{entry, c.i, c.j, c.network, {c.n[0], c.n[1], c.n[2]}, c.allow};
 }
 
 template <int D>

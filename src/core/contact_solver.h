@@ -63,10 +63,13 @@ class ContactSolver {
   void clear()
   {
     contacts_.clear();
-    current_.clear();
     hot_current_ = false;
     candidates_.clear();
-    waiting_.clear();
+    slots_.clear();
+    order_.clear();
+    candidate_slot_.clear();
+    network_slots_.clear();
+    adjacency_built_ = false;
     phase_start_ = next_phase_ = 0;
     planar_ = true;
     forget_moved();
@@ -234,15 +237,31 @@ class ContactSolver {
   std::vector<double> change_;      // impulse changes of one sweep
   std::vector<double> ximp_, yimp_, step_;  // impulses of the coupled pairs while the APGD iterations
                                            // run, their extrapolation and last projected step
-  struct Watch {                    // an entry that speaks for its pair, as activate() scans it
-    int entry, i, j;
-    bool network;
+  // One slot per pair of the step (made by add and add_candidate), as activate() reads it:
+  // the entry that speaks for the pair (its newest in contacts_, not 'later'; or its record
+  // in candidates_ while it is 'waiting', not collided yet) and the pair's place in the
+  // order activate() visits them: the solved pairs by 'key' (the order their newest entries
+  // were made: order_ maps it back to the slot), then the waiting ones by candidate index.
+  struct Watch {
+    int entry, i, j, key;
+    bool network, waiting;
     double n[3];
     double allow;
   };
-  static Watch watch(const Contact &c, int entry);
-  std::vector<Watch> current_;      // the entries that speak for their pairs (not 'later'), ascending
-  std::vector<Watch> waiting_;      // the candidates that have not collided yet, ascending
+  std::vector<Watch> slots_;
+  std::vector<int> order_;            // key -> slot, for the solved pairs (a key is used once)
+  std::vector<int> candidate_slot_;   // candidate index -> slot
+  std::vector<int> network_slots_;    // the slots of network pairs, ascending
+  // set_skip_unmoved: the slots of each particle (built once per step, when activate() first
+  // looks: the pairs do not change after that), and one bit per key and per candidate for
+  // the slots to look at, so that a phase visits the pairs of its moved particles in the
+  // order a scan of every pair would (the order sets how the next phase sums)
+  void build_adjacency();
+  void mark_slot(int s);
+  bool adjacency_built_ = false;
+  std::vector<int> adjacency_start_, adjacency_;
+  std::vector<unsigned long long> key_bits_, candidate_bits_;
+  std::vector<int> joined_slots_;
   std::vector<int> spare_;          // activate(): the entries it makes
   std::vector<int> touched_;        // particles of the coupled pairs, each once (APGD)
   std::vector<char> seen_;          // apgd_begin(): marks while collecting touched_ (all 0 between)
