@@ -29,6 +29,7 @@
 #include "wetagg_compat.h"
 #include "wetagg_output.h"
 
+#include <algorithm>
 #include <cfloat>
 #include <cmath>
 #include <cstring>
@@ -513,14 +514,15 @@ bool PairHardOverlap::solve_step(int nlocal, int nall, double &fastest)
   MPI_Allreduce(&first_flags, &flags, 1, MPI_INT, MPI_BOR, world);
   shared.assign(nlocal, 0);
   finding_shared = true;
+  direct_images = comm->nprocs == 1;
+  if (direct_images) find_images(nlocal, nall);
   while (true) {
     converged = solve_contacts(nlocal, nall, accept, flags & wetagg::ContactSolver::PHASE_GHOSTS);
     // nothing collided, nothing was pushed; and a pair counts as pushed into approach only
     // beyond what the solver tolerance leaves
     if (sweeps_done >= max_sweeps || fastest <= 0.0) break;
     if (flags & wetagg::ContactSolver::PHASE_SHARED) {
-      comm_mode = COMM_INCREMENTS;
-      wetagg::compat::forward_comm(comm, this);
+      exchange(COMM_INCREMENTS);
       finding_shared = false;
     }
     int pushed = 0;
@@ -534,6 +536,11 @@ bool PairHardOverlap::solve_step(int nlocal, int nall, double &fastest)
     MPI_Allreduce(&next_local, &flags, 1, MPI_INT, MPI_BOR, world);
     if (!(flags & PHASE_ADDED)) break;
     solver.begin_phase();
+    // (a phase with neither a ghost nor an atom that has images exchanges nothing)
+    if (direct_images && (flags & (wetagg::ContactSolver::PHASE_GHOSTS | wetagg::ContactSolver::PHASE_SHARED)))
+      list_phase_ghosts(nlocal);
+    else
+      phase_ghosts.clear(), phase_imaged.clear();
     warm_start(nlocal, flags);
     ++cascades;
   }
@@ -623,18 +630,12 @@ void PairHardOverlap::warm_start(int nlocal, int flags)
   dvy.resize(dv.size());
   solver.warm_direction(inv_mass.data(), dvy.data(), nlocal);
   const bool ghosts = flags & wetagg::ContactSolver::PHASE_GHOSTS;
-  if (ghosts) {
-    comm_mode = COMM_EXTRAPOLATED;
-    wetagg::compat::forward_comm(comm, this);
-  }
+  if (ghosts) exchange(COMM_EXTRAPOLATED);
   double local[2] = {0.0, 0.0}, terms[2] = {0.0, 0.0};
   solver.warm_terms(atom->v, dv.data(), dvy.data(), nlocal, local);
   MPI_Allreduce(local, terms, 2, MPI_DOUBLE, MPI_SUM, world);
   solver.warm_apply(wetagg::ContactSolver::warm_scale(terms), inv_mass.data(), dv.data(), nlocal);
-  if (ghosts) {
-    comm_mode = COMM_INCREMENTS;
-    wetagg::compat::forward_comm(comm, this);
-  }
+  if (ghosts) exchange(COMM_INCREMENTS);
 }
 
 // One solve: coupling sums (shared with ghosts) set the relaxation; a first Jacobi sweep
@@ -648,10 +649,7 @@ bool PairHardOverlap::solve_contacts(int nlocal, int nall, double accept, bool p
   solver.coupling(nall, counts);
   // a ghost's sums come from its owner; where no pair of the phase has a ghost on any rank
   // (an agglomerate's network inside one domain), nobody reads them
-  if (phase_ghosts) {
-    comm_mode = COMM_COUNTS;
-    wetagg::compat::forward_comm(comm, this);
-  }
+  if (phase_ghosts) exchange(COMM_COUNTS);
   // one reduction: whether any pair is coupled to another (else the sweep below is exact),
   // and whether a coupled pair has a ghost on some rank: the iterations read the
   // increments of the coupled pairs' particles only, so where none is a ghost (an
@@ -666,12 +664,10 @@ bool PairHardOverlap::solve_contacts(int nlocal, int nall, double accept, bool p
   ++sweeps_done;
   if (!multi) return true;
 
-  auto exchange = [&](decltype(comm_mode) mode) {
-    if (!ghosts) return;
-    comm_mode = mode;
-    wetagg::compat::forward_comm(comm, this);
+  auto exchange_ghosts = [&](decltype(comm_mode) mode) {
+    if (ghosts) exchange(mode);
   };
-  exchange(COMM_INCREMENTS);
+  exchange_ghosts(COMM_INCREMENTS);
   double worst = 0.0, local = solver.residual(v, dv.data());
   MPI_Allreduce(&local, &worst, 1, MPI_DOUBLE, MPI_MAX, world);
   if (worst <= accept) return true;
@@ -684,14 +680,82 @@ bool PairHardOverlap::solve_contacts(int nlocal, int nall, double accept, bool p
     solver.apgd_advance(restart, dv.data(), dvy.data(), nlocal);
     ++sweeps_done;
     if (sweeps_done % 4 == 0 || sweeps_done >= max_sweeps) {
-      exchange(COMM_INCREMENTS);
+      exchange_ghosts(COMM_INCREMENTS);
       local = solver.residual(v, dv.data());
       MPI_Allreduce(&local, &worst, 1, MPI_DOUBLE, MPI_MAX, world);
       if (worst <= accept) return true;
     }
-    exchange(COMM_EXTRAPOLATED);
+    exchange_ghosts(COMM_EXTRAPOLATED);
   }
   return false;
+}
+
+// One rank: which owned atom each ghost is an image of, from one forward communication
+// that sends indices (ghosts filled from earlier ghosts resolve to those ghosts' owners);
+// the owners with images are the atoms that ghosts copy ('shared').
+void PairHardOverlap::find_images(int nlocal, int nall)
+{
+  images.begin(nlocal, nall - nlocal);
+  comm_mode = COMM_IMAGES;
+  wetagg::compat::forward_comm(comm, this);
+  images.finish();
+  for (int i = 0; i < nlocal; ++i) shared[i] = images.has_images(i) ? 1 : 0;
+  finding_shared = false;
+  list_phase_ghosts(nlocal);
+}
+
+// One rank: the ghosts of the phase about to be solved, and its owned atoms with images.
+void PairHardOverlap::list_phase_ghosts(int nlocal)
+{
+  const int nall = nlocal + atom->nghost;
+  if (static_cast<int>(listed.size()) < nall) listed.resize(nall, 0);
+  if (++listing == 0) {    // (after 2^32 phases: start the marks again)
+    std::fill(listed.begin(), listed.end(), 0);
+    listing = 1;
+  }
+  phase_ghosts.clear();
+  phase_imaged.clear();
+  const auto &entries = solver.contacts();
+  for (std::size_t k = solver.phase_begin(); k < entries.size(); ++k)
+    for (const int p : {entries[k].i, entries[k].j}) {
+      if (listed[p] == listing) continue;
+      listed[p] = listing;
+      if (p >= nlocal)
+        phase_ghosts.push_back(p);
+      else if (images.has_images(p))
+        phase_imaged.push_back(p);
+    }
+}
+
+// The solver's exchanges of per-atom rows from owners to ghosts. On one rank: the phase's
+// ghosts' rows from their owners (all that the phase reads of ghosts), and for increments
+// also every image of the phase's atoms (the only owners whose increments changed), marking
+// those whose rows change as moved, as unpack_forward_comm does.
+void PairHardOverlap::exchange(decltype(comm_mode) mode)
+{
+  comm_mode = mode;
+  if (!direct_images) {
+    wetagg::compat::forward_comm(comm, this);
+    return;
+  }
+  if (mode == COMM_COUNTS) {
+    constexpr int w = wetagg::ContactSolver::COUPLING_SUMS;
+    for (const int g : phase_ghosts) std::copy_n(&counts[w * images.owner(g)], w, &counts[w * g]);
+    return;
+  }
+  if (mode == COMM_EXTRAPOLATED) {
+    for (const int g : phase_ghosts) std::copy_n(&dvy[3 * images.owner(g)], 3, &dvy[3 * g]);
+    return;
+  }
+  auto refresh = [&](int g, int owner) {
+    double *dst = &dv[3 * g];
+    const double *src = &dv[3 * owner];
+    if (dst[0] != src[0] || dst[1] != src[1] || dst[2] != src[2]) solver.mark_moved(g);
+    std::copy_n(src, 3, dst);
+  };
+  for (const int g : phase_ghosts) refresh(g, images.owner(g));
+  for (const int p : phase_imaged)
+    for (const int *g = images.images_begin(p); g != images.images_end(p); ++g) refresh(*g, p);
 }
 
 // Optional: moves overlapping pairs of binder-held particles apart by a fraction of their
@@ -734,6 +798,8 @@ int PairHardOverlap::pack_forward_comm(int n, int *list, double *buf, int /*pbc_
         buf[m++] = counts[wetagg::ContactSolver::COUPLING_SUMS * j + t];
     } else if (comm_mode == COMM_WINDOW) {
       buf[m++] = chain_window[j];
+    } else if (comm_mode == COMM_IMAGES) {
+      buf[m++] = static_cast<double>(j);
     } else {
       const double *src = comm_mode == COMM_EXTRAPOLATED ? dvy.data() : dv.data();
       buf[m++] = src[3 * j];
@@ -753,6 +819,8 @@ void PairHardOverlap::unpack_forward_comm(int n, int first, double *buf)
         counts[wetagg::ContactSolver::COUPLING_SUMS * i + t] = buf[m++];
     } else if (comm_mode == COMM_WINDOW) {
       chain_window[i] = buf[m++];
+    } else if (comm_mode == COMM_IMAGES) {
+      images.set_source(i, static_cast<int>(buf[m++]));
     } else {
       double *dst = comm_mode == COMM_EXTRAPOLATED ? dvy.data() : dv.data();
       // a ghost whose owner's increments changed: its pairs here may have been pushed

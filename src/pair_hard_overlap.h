@@ -13,6 +13,7 @@ PairStyle(hard/overlap,PairHardOverlap);
 #define LMP_PAIR_HARD_OVERLAP_H
 
 #include "core/contact_solver.h"
+#include "core/ghost_images.h"
 #include "core/hard_collision.h"
 #include "core/overlap_stats.h"
 #include "fault_watch.h"
@@ -56,7 +57,7 @@ class PairHardOverlap : public Pair {
   std::vector<char> pressed;        // owned atoms held by a persistent contact this step
   int max_sweeps;                   // limit of solver sweeps per step
   double tolerance;                 // relative violation of the restitution targets accepted
-  enum { COMM_COUNTS, COMM_INCREMENTS, COMM_EXTRAPOLATED, COMM_WINDOW } comm_mode;
+  enum { COMM_COUNTS, COMM_INCREMENTS, COMM_EXTRAPOLATED, COMM_WINDOW, COMM_IMAGES } comm_mode;
   int sweeps_done;                  // in the last step
   bigint unconverged_steps;         // steps that hit max_sweeps
   bigint cascades;                  // rounds of collisions caused by other collisions
@@ -83,6 +84,18 @@ class PairHardOverlap : public Pair {
   // ghost's increments, so the exchange after it is skipped
   std::vector<char> shared;
   bool finding_shared = false;
+  // on one rank the solver's exchanges copy the rows of the phase's ghosts from their owners
+  // (core/ghost_images.h), and after a phase the rows of the images of its particles,
+  // instead of communicating every ghost's (the same values where anyone reads them)
+  bool direct_images = false;
+  wetagg::GhostImages images;
+  std::vector<int> phase_ghosts;    // the ghosts in the phase's pairs
+  std::vector<int> phase_imaged;    // the phase's owned particles that have images
+  std::vector<int> listed;          // list_phase_ghosts(): the phase that listed each atom last
+  int listing = 0;
+  void find_images(int nlocal, int nall);
+  void list_phase_ghosts(int nlocal);
+  void exchange(decltype(comm_mode) mode);
   wetagg::OverlapStats last_step;
 
   void allocate();

@@ -126,6 +126,8 @@ class ContactSolver {
     phase_start_ = next_phase_;
     mark_phase_particles();
   }
+  // where the current phase's entries begin in contacts()
+  std::size_t phase_begin() const { return phase_start_; }
   std::vector<Contact> &contacts()
   {
     apgd_end();
