@@ -55,6 +55,7 @@ bool ContactSolver::add(int i, int j, const double *n, double arm, double since,
                          false, {c.n[0], c.n[1], c.n[2]}, 0.0});
   order_.push_back(slot);
   if (network) network_slots_.push_back(slot);
+  adjacency_built_ = false;    // (a pair added after a look: the lists are built again)
   contacts_.push_back(c);
   return true;
 }
@@ -84,6 +85,7 @@ void ContactSolver::add_candidate(int i, int j, const double *n, double arm, dou
   slots_.push_back(Watch{index, i, j, index, network, true, {c.n[0], c.n[1], c.n[2]}, allow});
   candidate_slot_.push_back(slot);
   if (network) network_slots_.push_back(slot);
+  adjacency_built_ = false;
   candidates_.push_back(c);
 }
 
