@@ -15,6 +15,7 @@ doc/validation.md). Prints a Markdown table, one line per model and agglomerate 
 import argparse
 import csv
 import math
+import os
 import random
 
 
@@ -67,7 +68,11 @@ def read(paths, strain):
     """{(model, d_a, d_a/d_p): {St_def: [E per seed]}} from results CSVs."""
     out = {}
     key = f"E_{strain:g}"
-    for path in paths:
+    for given in paths:
+        # a sweep.py output directory stands for the results.csv it writes there
+        path = os.path.join(given, "results.csv") if os.path.isdir(given) else given
+        if not os.path.isfile(path):
+            raise SystemExit(f"ERROR: no results file {path} (give sweep.py's results.csv or its output directory)")
         with open(path, newline="") as fh:
             for row in csv.DictReader(fh):
                 if key not in row:
@@ -79,7 +84,7 @@ def read(paths, strain):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("results", nargs="+", help="sweep.py results CSV files")
+    ap.add_argument("results", nargs="+", help="sweep.py results CSV files, or the directories it wrote them in")
     ap.add_argument("--strain", type=float, default=100, help="strain at which E is taken")
     ap.add_argument("--threshold", type=float, default=1.1, help="E threshold (above 1)")
     a = ap.parse_args()

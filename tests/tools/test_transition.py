@@ -1,7 +1,7 @@
 """examples/agglomerate/transition.py on constructed results: the threshold crossing is the
 log-linear interpolation between the bracketing grid points (exact value), a grid whose
-first point already exceeds the threshold says so, a grid that never does says none, and
-bad arguments give an ERROR.
+first point already exceeds the threshold says so, a grid that never does says none, a
+sweep.py output directory stands for its results.csv, and bad arguments give an ERROR.
 
   python3 tests/tools/test_transition.py     (no LAMMPS needed; under a second)"""
 import math
@@ -38,8 +38,8 @@ with tempfile.TemporaryDirectory(prefix="wetagg-transition-") as work:
             for seed, e in enumerate(es):
                 fh.write(f"bridges,{st:g},0.2,21.91,{seed},{e}\n")
 
-    def run(*args):
-        p = subprocess.run([sys.executable, SCRIPT, path, *args], stdout=subprocess.PIPE,
+    def run(*args, results=path):
+        p = subprocess.run([sys.executable, SCRIPT, results, *args], stdout=subprocess.PIPE,
                            stderr=subprocess.STDOUT, text=True, timeout=60)
         return p.returncode, p.stdout
 
@@ -50,6 +50,13 @@ with tempfile.TemporaryDirectory(prefix="wetagg-transition-") as work:
     c.check(rc == 0 and "none in the grid" in out, "no crossing: 'none in the grid'")
     rc, out = run("--threshold", "0.9")
     c.check(rc != 0 and "ERROR:" in out and "0.9" in out, f"threshold at or below 1: ERROR naming it ({out.strip()})")
+    rc, out = run(results=work)
+    c.check(rc == 0 and "| bridges | 21.91 | 2 | 0.0215 |" in out,
+            f"sweep.py's output directory stands for its results.csv ({out.strip()[-120:]})")
+    missing = os.path.join(work, "nothing.csv")
+    rc, out = run(results=missing)
+    c.check(rc != 0 and "ERROR:" in out and missing in out and "Traceback" not in out,
+            f"a missing results file: ERROR naming it, no traceback ({out.strip()})")
     rc, out = run("--strain", "50")
     c.check(rc != 0 and "ERROR:" in out and "E_50" in out, f"a strain the CSV lacks: ERROR naming the column ({out.strip()})")
 c.finish()
