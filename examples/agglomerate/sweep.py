@@ -12,8 +12,9 @@ k = 0..9, to two significant digits (0.002, 0.0043, 0.0093, 0.02, 0.043, 0.093, 
 0.93, 2) x d_a = 0.10, 0.15, 0.20, 0.25 (N = 10,000 fixed, so d_a/d_p = 10.98, 16.46,
 21.91, 27.34, as in the paper) x seeds 20011, 31337, 777, 100 strain units each: 120 runs,
 about 1 h 1 min of one core (the largest size takes 40 % of it), about 30 minutes on 2
-cores (the issue's 108 runs without St_def 2: 28 min 27 s measured in session 16, 31 min
-33 s in session 13; the cost model below comes from session 16's run):
+cores (the issue's 108 runs without St_def 2: 19 min 38 s measured in session 18, 28 min
+27 s in session 16, 31 min 33 s in session 13; the cost model below comes from session 16's
+run, so its first estimate runs high until finished cases rescale it):
 
   python3 examples/agglomerate/sweep.py                  # output in run/sweep/
 
