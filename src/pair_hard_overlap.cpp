@@ -30,7 +30,6 @@
 #include "wetagg_output.h"
 
 #include <algorithm>
-#include <cfloat>
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
@@ -515,7 +514,10 @@ bool PairHardOverlap::solve_step(int nlocal, int nall, double &fastest)
   shared.assign(nlocal, 0);
   finding_shared = true;
   direct_images = comm->nprocs == 1;
-  if (direct_images) find_images(nlocal, nall);
+  if (direct_images) {
+    find_images(nlocal, nall);
+    list_phase_ghosts(nlocal);
+  }
   while (true) {
     converged = solve_contacts(nlocal, nall, accept, flags & wetagg::ContactSolver::PHASE_GHOSTS);
     // nothing collided, nothing was pushed; and a pair counts as pushed into approach only
@@ -536,8 +538,9 @@ bool PairHardOverlap::solve_step(int nlocal, int nall, double &fastest)
     MPI_Allreduce(&next_local, &flags, 1, MPI_INT, MPI_BOR, world);
     if (!(flags & PHASE_ADDED)) break;
     solver.begin_phase();
-    // (a phase with neither a ghost nor an atom that has images exchanges nothing)
-    if (direct_images && (flags & (wetagg::ContactSolver::PHASE_GHOSTS | wetagg::ContactSolver::PHASE_SHARED)))
+    // (a phase with neither a ghost nor an atom that has images exchanges nothing; a ghost
+    // sets PHASE_SHARED too)
+    if (direct_images && (flags & wetagg::ContactSolver::PHASE_SHARED))
       list_phase_ghosts(nlocal);
     else
       phase_ghosts.clear(), phase_imaged.clear();
@@ -701,7 +704,6 @@ void PairHardOverlap::find_images(int nlocal, int nall)
   images.finish();
   for (int i = 0; i < nlocal; ++i) shared[i] = images.has_images(i) ? 1 : 0;
   finding_shared = false;
-  list_phase_ghosts(nlocal);
 }
 
 // One rank: the ghosts of the phase about to be solved, and its owned atoms with images.
@@ -738,15 +740,11 @@ void PairHardOverlap::exchange(decltype(comm_mode) mode)
     wetagg::compat::forward_comm(comm, this);
     return;
   }
-  if (mode == COMM_COUNTS) {
-    constexpr int w = wetagg::ContactSolver::COUPLING_SUMS;
-    for (const int g : phase_ghosts) std::copy_n(&counts[w * images.owner(g)], w, &counts[w * g]);
-    return;
-  }
-  if (mode == COMM_EXTRAPOLATED) {
-    for (const int g : phase_ghosts) std::copy_n(&dvy[3 * images.owner(g)], 3, &dvy[3 * g]);
-    return;
-  }
+  auto copy_rows = [&](std::vector<double> &rows, int width) {
+    for (const int g : phase_ghosts) std::copy_n(&rows[width * images.owner(g)], width, &rows[width * g]);
+  };
+  if (mode == COMM_COUNTS) return copy_rows(counts, wetagg::ContactSolver::COUPLING_SUMS);
+  if (mode == COMM_EXTRAPOLATED) return copy_rows(dvy, 3);
   auto refresh = [&](int g, int owner) {
     double *dst = &dv[3 * g];
     const double *src = &dv[3 * owner];

@@ -1,5 +1,7 @@
 #include "contact_solver.h"
 
+#include "compressed_rows.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -112,33 +114,22 @@ bool ContactSolver::network_pushed(const double *const *v, const double *dv, dou
       if (pushed(slots_[s])) return true;
     return false;
   }
-  const int particles = static_cast<int>(adjacency_start_.size()) - 1;
-  for (const int p : marked_) {
-    if (p >= particles) continue;
-    for (int a = adjacency_start_[p]; a < adjacency_start_[p + 1]; ++a)
-      if (pushed(slots_[adjacency_[a]])) return true;
-  }
-  return false;
+  bool any = false;
+  for_moved_slots([&](int s) {
+    any = any || pushed(slots_[s]);
+    return !any;
+  });
+  return any;
 }
 
 void ContactSolver::build_adjacency()
 {
   int particles = 0;
   for (const Watch &w : slots_) particles = std::max(particles, std::max(w.i, w.j) + 1);
-  adjacency_start_.assign(static_cast<std::size_t>(particles) + 1, 0);
-  for (const Watch &w : slots_) {
-    ++adjacency_start_[w.i + 1];
-    ++adjacency_start_[w.j + 1];
-  }
-  for (int p = 0; p < particles; ++p) adjacency_start_[p + 1] += adjacency_start_[p];
-  adjacency_.resize(adjacency_start_[particles]);
-  std::vector<int> &fill = joined_slots_;    // scratch here
-  fill.assign(adjacency_start_.begin(), adjacency_start_.end() - 1);
-  for (int s = 0; s < static_cast<int>(slots_.size()); ++s) {
-    adjacency_[fill[slots_[s].i]++] = s;
-    adjacency_[fill[slots_[s].j]++] = s;
-  }
-  fill.clear();
+  // entries 2 s and 2 s + 1 put slot s in the rows of its two particles
+  compress_rows(particles, 2 * static_cast<int>(slots_.size()),
+                [&](int e) { return e % 2 ? slots_[e / 2].j : slots_[e / 2].i; }, [](int e) { return e / 2; },
+                adjacency_start_, adjacency_);
   adjacency_built_ = true;
 }
 
@@ -193,18 +184,20 @@ int ContactSolver::activate(const double *const *v, const double *dv, double thr
     if (!adjacency_built_) build_adjacency();
     key_bits_.assign((order_.size() + 63) / 64, 0ULL);
     candidate_bits_.assign((candidate_slot_.size() + 63) / 64, 0ULL);
-    const int particles = static_cast<int>(adjacency_start_.size()) - 1;
-    for (const int p : marked_)
-      if (p < particles)
-        for (int a = adjacency_start_[p]; a < adjacency_start_[p + 1]; ++a) mark_slot(adjacency_[a]);
+    for_moved_slots([&](int s) {
+      mark_slot(s);
+      return true;
+    });
     if (whole_network)
       for (const int s : network_slots_) mark_slot(s);
-    for (std::size_t word = 0; word < key_bits_.size(); ++word)
-      for (unsigned long long bits = key_bits_[word]; bits; bits &= bits - 1)
-        consider(order_[64 * word + __builtin_ctzll(bits)]);
-    for (std::size_t word = 0; word < candidate_bits_.size(); ++word)
-      for (unsigned long long bits = candidate_bits_[word]; bits; bits &= bits - 1)
-        consider(candidate_slot_[64 * word + __builtin_ctzll(bits)]);
+    // the set bits in ascending order, each place back to its slot
+    auto visit = [&](const std::vector<unsigned long long> &marks, const std::vector<int> &slot_at) {
+      for (std::size_t word = 0; word < marks.size(); ++word)
+        for (unsigned long long bits = marks[word]; bits; bits &= bits - 1)
+          consider(slot_at[64 * word + __builtin_ctzll(bits)]);
+    };
+    visit(key_bits_, order_);
+    visit(candidate_bits_, candidate_slot_);
   }
   // the joined pairs now speak through their new entries, in the order those were made
   for (std::size_t q = 0; q < joined.size(); ++q) {

@@ -260,11 +260,21 @@ class ContactSolver {
   // order a scan of every pair would (the order sets how the next phase sums)
   void build_adjacency();
   void mark_slot(int s);
+  // calls f(slot) for each slot of each particle marked as moved (a slot of two moved
+  // particles twice), until f returns false
+  template <class F> void for_moved_slots(F f) const
+  {
+    const int particles = static_cast<int>(adjacency_start_.size()) - 1;
+    for (const int p : marked_)
+      if (p < particles)
+        for (int a = adjacency_start_[p]; a < adjacency_start_[p + 1]; ++a)
+          if (!f(adjacency_[a])) return;
+  }
   bool adjacency_built_ = false;
   std::vector<int> adjacency_start_, adjacency_;
   std::vector<unsigned long long> key_bits_, candidate_bits_;
-  std::vector<int> joined_slots_;
   std::vector<int> spare_;          // activate(): the entries it makes
+  std::vector<int> joined_slots_;   // activate(): their slots
   std::vector<int> touched_;        // particles of the coupled pairs, each once (APGD)
   std::vector<char> seen_;          // apgd_begin(): marks while collecting touched_ (all 0 between)
   std::vector<char> held_;          // owned particles with a persistent impulse (displacements)
@@ -287,11 +297,6 @@ class ContactSolver {
   // set_skip_unmoved: the particles marked as moved since activate() last looked (moved_
   // per particle, marked_ the list, to clear them), whether it looked in this step at all
   void mark_phase_particles();
-  bool unmoved(int i, int j) const
-  {
-    return skip_unmoved_ && looked_ && !(static_cast<std::size_t>(i) < moved_.size() && moved_[i]) &&
-        !(static_cast<std::size_t>(j) < moved_.size() && moved_[j]);
-  }
   void forget_moved()
   {
     for (const int p : marked_) moved_[p] = 0;

@@ -1,5 +1,7 @@
 #include "fragments.h"
 
+#include "compressed_rows.h"
+
 #include <algorithm>
 #include <stdexcept>
 #include <string>
@@ -67,14 +69,10 @@ Fragments find_fragments(int n, const std::vector<int> &edges)
 
   // the forest as adjacency lists (compressed rows), walked breadth-first from each
   // component's smallest node
-  std::vector<int> start(n + 1, 0), adj(tree.size());
-  for (int e : tree) ++start[e + 1];
-  for (int i = 0; i < n; ++i) start[i + 1] += start[i];
-  std::vector<int> fill(start.begin(), start.end() - 1);
-  for (size_t e = 0; e < tree.size(); e += 2) {
-    adj[fill[tree[e]]++] = tree[e + 1];
-    adj[fill[tree[e + 1]]++] = tree[e];
-  }
+  // (tree holds each edge's two ends in turn: entry e puts the other end in its own row)
+  std::vector<int> start, adj;
+  compress_rows(n, static_cast<int>(tree.size()), [&](int e) { return tree[e]; }, [&](int e) { return tree[e ^ 1]; },
+                start, adj);
   f.order.clear();
   f.order.reserve(n);
   f.parent.assign(n, -1);
