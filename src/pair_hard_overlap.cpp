@@ -15,6 +15,7 @@
 #include "binder_fixes.h"
 #include "comm.h"
 #include "core/binder_separation.h"
+#include "core/changed_rows.h"
 #include "core/hard_collision.h"
 #include "core/restitution_table.h"
 #include "domain.h"
@@ -43,7 +44,9 @@ PairHardOverlap::PairHardOverlap(LAMMPS *lmp) :
     sweeps_done(0), unconverged_steps(0), cascades(0), last_solve_step(-1), activation(1e-9), separation(0.0), reach(0.0),
     whole_network(true), max_overlap(0.5), faults(lmp)
 {
-  comm_forward = wetagg::ContactSolver::COUPLING_SUMS;    // the most per atom: coupling sums (increments: 3)
+  // the most per atom: coupling sums (increments: 3), and a count in front of each message
+  // (core/changed_rows.h)
+  comm_forward = wetagg::ContactSolver::COUPLING_SUMS + 1;
   solver.set_warm_start(true);
   // (exact: the same phases to the bit, fewer pairs looked at between them)
   solver.set_skip_unmoved(true);
@@ -514,10 +517,8 @@ bool PairHardOverlap::solve_step(int nlocal, int nall, double &fastest)
   shared.assign(nlocal, 0);
   finding_shared = true;
   direct_images = comm->nprocs == 1;
-  if (direct_images) {
-    find_images(nlocal, nall);
-    list_phase_ghosts(nlocal);
-  }
+  if (direct_images) find_images(nlocal, nall);
+  list_phase_atoms(nlocal);
   while (true) {
     converged = solve_contacts(nlocal, nall, accept, flags & wetagg::ContactSolver::PHASE_GHOSTS);
     // nothing collided, nothing was pushed; and a pair counts as pushed into approach only
@@ -540,8 +541,8 @@ bool PairHardOverlap::solve_step(int nlocal, int nall, double &fastest)
     solver.begin_phase();
     // (a phase with neither a ghost nor an atom that has images exchanges nothing; a ghost
     // sets PHASE_SHARED too)
-    if (direct_images && (flags & wetagg::ContactSolver::PHASE_SHARED))
-      list_phase_ghosts(nlocal);
+    if (flags & wetagg::ContactSolver::PHASE_SHARED)
+      list_phase_atoms(nlocal);
     else
       phase_ghosts.clear(), phase_imaged.clear();
     warm_start(nlocal, flags);
@@ -706,8 +707,10 @@ void PairHardOverlap::find_images(int nlocal, int nall)
   finding_shared = false;
 }
 
-// One rank: the ghosts of the phase about to be solved, and its owned atoms with images.
-void PairHardOverlap::list_phase_ghosts(int nlocal)
+// The atoms of the phase about to be solved, marked in 'listed' (the rows an exchange on
+// several ranks sends: no other owned atom's change in the phase); on one rank also the
+// lists of its ghosts and of its owned atoms with images.
+void PairHardOverlap::list_phase_atoms(int nlocal)
 {
   const int nall = nlocal + atom->nghost;
   if (static_cast<int>(listed.size()) < nall) listed.resize(nall, 0);
@@ -722,6 +725,7 @@ void PairHardOverlap::list_phase_ghosts(int nlocal)
     for (const int p : {entries[k].i, entries[k].j}) {
       if (listed[p] == listing) continue;
       listed[p] = listing;
+      if (!direct_images) continue;
       if (p >= nlocal)
         phase_ghosts.push_back(p);
       else if (images.has_images(p))
@@ -732,11 +736,18 @@ void PairHardOverlap::list_phase_ghosts(int nlocal)
 // The solver's exchanges of per-atom rows from owners to ghosts. On one rank: the phase's
 // ghosts' rows from their owners (all that the phase reads of ghosts), and for increments
 // also every image of the phase's atoms (the only owners whose increments changed), marking
-// those whose rows change as moved, as unpack_forward_comm does.
+// those whose rows change as moved, as unpack_forward_comm does. On several ranks: LAMMPS's
+// forward communication of the rows that changed (pack_forward_comm).
 void PairHardOverlap::exchange(decltype(comm_mode) mode)
 {
   comm_mode = mode;
   if (!direct_images) {
+    const int nall = atom->nlocal + atom->nghost;
+    if (static_cast<int>(fresh.size()) < nall) fresh.resize(nall, 0);
+    if (++exchange_stamp == 0) {    // (after 2^32 exchanges: start the marks again)
+      std::fill(fresh.begin(), fresh.end(), 0);
+      exchange_stamp = 1;
+    }
     wetagg::compat::forward_comm(comm, this);
     return;
   }
@@ -785,51 +796,55 @@ void PairHardOverlap::separate_binder_pairs(int nlocal)
 int PairHardOverlap::pack_forward_comm(int n, int *list, double *buf, int /*pbc_flag*/, int * /*pbc*/)
 {
   // velocity increments and counts do not change under periodic or Lees-Edwards shifts
-  int m = 0;
   if (finding_shared && comm_mode == COMM_INCREMENTS)
     for (int ii = 0; ii < n; ++ii)
       if (list[ii] < atom->nlocal) shared[list[ii]] = 1;
-  for (int ii = 0; ii < n; ++ii) {
-    const int j = list[ii];
-    if (comm_mode == COMM_COUNTS) {
-      for (int t = 0; t < wetagg::ContactSolver::COUPLING_SUMS; ++t)
-        buf[m++] = counts[wetagg::ContactSolver::COUPLING_SUMS * j + t];
-    } else if (comm_mode == COMM_WINDOW) {
-      buf[m++] = chain_window[j];
-    } else if (comm_mode == COMM_IMAGES) {
-      buf[m++] = static_cast<double>(j);
-    } else {
-      const double *src = comm_mode == COMM_EXTRAPOLATED ? dvy.data() : dv.data();
-      buf[m++] = src[3 * j];
-      buf[m++] = src[3 * j + 1];
-      buf[m++] = src[3 * j + 2];
-    }
+  if (comm_mode == COMM_WINDOW || comm_mode == COMM_IMAGES) {
+    for (int ii = 0; ii < n; ++ii)
+      buf[ii] = comm_mode == COMM_WINDOW ? chain_window[list[ii]] : static_cast<double>(list[ii]);
+    return n;
   }
-  return m;
+  // the rows the phase changed: its owned particles', and the ghosts' this exchange
+  // brought (a later swap passes them on to their images)
+  const int nlocal = atom->nlocal;
+  auto changed = [&](int j) { return j < nlocal ? listed[j] == listing : fresh[j] == exchange_stamp; };
+  return wetagg::pack_changed_rows(n, list, exchanged_rows(), exchanged_width(), changed, buf);
 }
 
 void PairHardOverlap::unpack_forward_comm(int n, int first, double *buf)
 {
-  int m = 0;
-  for (int i = first; i < first + n; ++i) {
-    if (comm_mode == COMM_COUNTS) {
-      for (int t = 0; t < wetagg::ContactSolver::COUPLING_SUMS; ++t)
-        counts[wetagg::ContactSolver::COUPLING_SUMS * i + t] = buf[m++];
-    } else if (comm_mode == COMM_WINDOW) {
-      chain_window[i] = buf[m++];
-    } else if (comm_mode == COMM_IMAGES) {
-      images.set_source(i, static_cast<int>(buf[m++]));
-    } else {
-      double *dst = comm_mode == COMM_EXTRAPOLATED ? dvy.data() : dv.data();
-      // a ghost whose owner's increments changed: its pairs here may have been pushed
-      if (comm_mode == COMM_INCREMENTS &&
-          (dst[3 * i] != buf[m] || dst[3 * i + 1] != buf[m + 1] || dst[3 * i + 2] != buf[m + 2]))
-        solver.mark_moved(i);
-      dst[3 * i] = buf[m++];
-      dst[3 * i + 1] = buf[m++];
-      dst[3 * i + 2] = buf[m++];
+  if (comm_mode == COMM_WINDOW || comm_mode == COMM_IMAGES) {
+    for (int i = first; i < first + n; ++i) {
+      if (comm_mode == COMM_WINDOW)
+        chain_window[i] = buf[i - first];
+      else
+        images.set_source(i, static_cast<int>(buf[i - first]));
     }
+    return;
   }
+  double *rows = exchanged_rows();
+  const int width = exchanged_width();
+  wetagg::unpack_changed_rows(n, first, buf, width, [&](int i, const double *row) {
+    double *dst = rows + static_cast<std::size_t>(width) * i;
+    // a ghost whose owner's increments changed: its pairs here may have been pushed
+    if (comm_mode == COMM_INCREMENTS && (dst[0] != row[0] || dst[1] != row[1] || dst[2] != row[2]))
+      solver.mark_moved(i);
+    std::copy_n(row, width, dst);
+    fresh[i] = exchange_stamp;
+  });
+}
+
+// The rows an exchange of the solver's carries (counts, increments or extrapolated
+// increments), and how many numbers each has.
+double *PairHardOverlap::exchanged_rows()
+{
+  if (comm_mode == COMM_COUNTS) return counts.data();
+  return comm_mode == COMM_EXTRAPOLATED ? dvy.data() : dv.data();
+}
+
+int PairHardOverlap::exchanged_width() const
+{
+  return comm_mode == COMM_COUNTS ? wetagg::ContactSolver::COUPLING_SUMS : 3;
 }
 
 /* ----------------------------------------------------------------------

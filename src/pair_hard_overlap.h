@@ -91,11 +91,16 @@ class PairHardOverlap : public Pair {
   wetagg::GhostImages images;
   std::vector<int> phase_ghosts;    // the ghosts in the phase's pairs
   std::vector<int> phase_imaged;    // the phase's owned particles that have images
-  std::vector<int> listed;          // list_phase_ghosts(): the phase that listed each atom last
-  int listing = 0;
+  std::vector<unsigned> listed;     // list_phase_atoms(): the phase that listed each atom last
+  unsigned listing = 0;
+  // several ranks: the exchange that last brought each ghost's row (passed on to its images)
+  std::vector<unsigned> fresh;
+  unsigned exchange_stamp = 0;
   void find_images(int nlocal, int nall);
-  void list_phase_ghosts(int nlocal);
+  void list_phase_atoms(int nlocal);
   void exchange(decltype(comm_mode) mode);
+  double *exchanged_rows();
+  int exchanged_width() const;
   wetagg::OverlapStats last_step;
 
   void allocate();
