@@ -1,6 +1,7 @@
 #include "fix_flip_guard.h"
 
 #include "atom.h"
+#include "atom_vec.h"
 #include "binder_fixes.h"
 #include "comm.h"
 #include "domain.h"
@@ -27,8 +28,55 @@ FixFlipGuard::FixFlipGuard(LAMMPS *lmp, int narg, char **arg) :
 
 int FixFlipGuard::setmask()
 {
-  // PRE_EXCHANGE only for setup_pre_exchange (pre_exchange itself does nothing)
   return POST_INTEGRATE | END_OF_STEP | PRE_EXCHANGE;
+}
+
+// After a flip, fix deform's pre_exchange (before this one: this fix is made after it, at the
+// pair style's init) migrates the atoms that left their rank's new domain with LAMMPS's
+// Irregular, which appends what a rank receives in the order the messages arrive: on 3 or
+// more ranks a rank can receive from two, and that order, and with it the rounding of every
+// sum over atoms, then changes from run to run. Putting the owned atoms in an order that
+// depends on nothing else makes it the same every time: by cells of a fixed grid over the
+// box (neighbours stay near each other in memory, as LAMMPS's own sort keeps them), and by
+// ID within a cell. (On 1 and 2 ranks the order never depended on timing; it is left alone.)
+void FixFlipGuard::pre_exchange()
+{
+  if (!flip_due || comm->nprocs < 3) return;
+  const int nlocal = atom->nlocal;
+  const tagint *tag = atom->tag;
+  double **x = atom->x;
+  constexpr double CELLS = 256.0;    // per box edge, in fractional coordinates
+  std::vector<long long> cell(nlocal);
+  double lamda[3];
+  for (int i = 0; i < nlocal; ++i) {
+    domain->x2lamda(x[i], lamda);
+    long long c = 0;
+    for (int k = 2; k >= 0; --k)
+      c = c * static_cast<long long>(CELLS) +
+          std::min(std::max(static_cast<long long>(std::floor(lamda[k] * CELLS)), 0LL), 255LL);
+    cell[i] = c;
+  }
+  std::vector<int> order(nlocal);    // order[k]: the atom that goes to place k
+  for (int i = 0; i < nlocal; ++i) order[i] = i;
+  std::sort(order.begin(), order.end(),
+            [&](int a, int b) { return cell[a] != cell[b] ? cell[a] < cell[b] : tag[a] < tag[b]; });
+  // each cycle of the permutation: park its first atom in the spare place at nlocal, move
+  // the others along the cycle, put the parked one in the last hole
+  if (nlocal == atom->nmax) atom->avec->grow(0);
+  std::vector<char> placed(nlocal, 0);
+  for (int start = 0; start < nlocal; ++start) {
+    if (placed[start]) continue;
+    placed[start] = 1;
+    if (order[start] == start) continue;
+    atom->avec->copy(start, nlocal, 0);
+    int hole = start;
+    while (order[hole] != start) {
+      atom->avec->copy(order[hole], hole, 0);
+      hole = order[hole];
+      placed[hole] = 1;
+    }
+    atom->avec->copy(nlocal, hole, 0);
+  }
 }
 
 // In the setup, before its periodic remap and neighbor build, so that both see the moved

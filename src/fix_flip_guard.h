@@ -27,6 +27,10 @@
    binder (fix binder/stokes, binder/bridges) move as a body, by the map at their group's
    centre of mass: the correction must not shear an agglomerate. The dt of the last run
    is kept in restart files.
+   Reproducible runs on 3 or more ranks: fix deform's flip migrates atoms with Irregular,
+   which appends what a rank receives in the order the messages arrive; right after it (this
+   fix's pre_exchange follows fix deform's, being made later, at the pair style's init) the
+   owned atoms are put in an order of their positions and IDs alone.
 ------------------------------------------------------------------------- */
 
 #ifdef FIX_CLASS
@@ -49,6 +53,7 @@ class FixFlipGuard : public Fix {
   void setup(int) override;
   void setup_pre_exchange() override;
   void post_integrate() override;
+  void pre_exchange() override;
   void end_of_step() override;
   void write_restart(FILE *) override;
   void restart(char *) override;
