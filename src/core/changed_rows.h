@@ -18,10 +18,12 @@
 namespace wetagg {
 
 // Packs the rows (width numbers per atom, at rows + width * atom) of the n atoms in
-// list; changed(atom) says which rows the receiver lacks. Returns how many numbers it wrote.
+// list; changed(atom) says which rows the receiver lacks. Returns how many numbers it wrote
+// (none for no atoms).
 template <class Changed>
 int pack_changed_rows(int n, const int *list, const double *rows, int width, Changed changed, double *buf)
 {
+  if (n <= 0) return 0;    // no message (comm_style tiled sends it all the same, to a 0-size receive)
   const int all = 1 + n * width;
   int m = 1, count = 0;
   for (int k = 0; k < n; ++k) {

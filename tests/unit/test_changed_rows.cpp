@@ -91,9 +91,14 @@ TEST(ChangedRows, ManyChangedRowsSendThemAll)
   }
 }
 
-// A swap of no atoms: LAMMPS still asks to unpack (from a buffer that holds no message).
+// A swap of no atoms: no message (comm_style tiled sends what pack returns to a receive of
+// 0 numbers), and LAMMPS still asks to unpack, from a buffer that holds no message.
 TEST(ChangedRows, AnEmptySwapReadsNothing)
 {
+  const double rows[WIDTH] = {1.0, 2.0, 3.0};
+  double buf[4] = {-7.0, -7.0, -7.0, -7.0};
+  EXPECT_EQ(pack_changed_rows(0, nullptr, rows, WIDTH, [](int) { return true; }, buf), 0);
+  EXPECT_EQ(buf[0], -7.0);
   const double garbage[1] = {5.0};
   int stored = 0;
   unpack_changed_rows(0, 3, garbage, WIDTH, [&](int, const double *) { ++stored; });
