@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <vector>
 
 using namespace LAMMPS_NS;
@@ -41,7 +42,24 @@ int FixFlipGuard::setmask()
 // ID within a cell. (On 1 and 2 ranks the order never depended on timing; it is left alone.)
 void FixFlipGuard::pre_exchange()
 {
-  if (!flip_due || comm->nprocs < 3) return;
+  if (comm->nprocs < 3 || !(flip_due || balancing_now())) return;
+  put_in_fixed_order();
+}
+
+// Whether a fix balance may have migrated atoms on this step (with Irregular too): it
+// rebalances on multiples of its nevery, in its pre_exchange, which comes before this one.
+bool FixFlipGuard::balancing_now() const
+{
+  for (int f = 0; f < modify->nfix; ++f) {
+    const Fix *fix = modify->fix[f];
+    if (strcmp(fix->style, "balance") == 0 && fix->nevery > 0 && update->ntimestep % fix->nevery == 0)
+      return true;
+  }
+  return false;
+}
+
+void FixFlipGuard::put_in_fixed_order()
+{
   const int nlocal = atom->nlocal;
   const tagint *tag = atom->tag;
   double **x = atom->x;
@@ -85,6 +103,9 @@ void FixFlipGuard::pre_exchange()
 // leaves no lag (last_dt 0, so the next sheared run starts without a correction).
 void FixFlipGuard::setup_pre_exchange()
 {
+  // whatever migrated atoms since the last run (balance, read_restart, a fix balance's
+  // setup, before this), on 3 or more ranks (see pre_exchange)
+  if (comm->nprocs >= 3) put_in_fixed_order();
   if (update->nsteps == 0) return;
   const double dt = update->dt;
   const double *r = domain->h_rate;

@@ -27,10 +27,11 @@
    binder (fix binder/stokes, binder/bridges) move as a body, by the map at their group's
    centre of mass: the correction must not shear an agglomerate. The dt of the last run
    is kept in restart files.
-   Reproducible runs on 3 or more ranks: fix deform's flip migrates atoms with Irregular,
-   which appends what a rank receives in the order the messages arrive; right after it (this
-   fix's pre_exchange follows fix deform's, being made later, at the pair style's init) the
-   owned atoms are put in an order of their positions and IDs alone.
+   Reproducible runs on 3 or more ranks: fix deform's flip and load balancing migrate atoms
+   with Irregular, which appends what a rank receives in the order the messages arrive; right
+   after a flip or a fix balance's step (this fix's pre_exchange follows theirs, being made
+   later, at the pair style's init), and at the start of each run, the owned atoms are put in
+   an order of their positions and IDs alone.
 ------------------------------------------------------------------------- */
 
 #ifdef FIX_CLASS
@@ -65,6 +66,8 @@ class FixFlipGuard : public Fix {
 
   bool tilt_past_half() const;
   void cross(int i, int dim, int direction);
+  bool balancing_now() const;
+  void put_in_fixed_order();
   void follow_image_lag(double change_of_dt);
 };
 
