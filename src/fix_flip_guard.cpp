@@ -63,15 +63,16 @@ void FixFlipGuard::put_in_fixed_order()
   const int nlocal = atom->nlocal;
   const tagint *tag = atom->tag;
   double **x = atom->x;
-  constexpr double CELLS = 256.0;    // per box edge, in fractional coordinates
+  constexpr long long CELLS = 256;    // per box edge, in fractional coordinates
   std::vector<long long> cell(nlocal);
   double lamda[3];
   for (int i = 0; i < nlocal; ++i) {
     domain->x2lamda(x[i], lamda);
     long long c = 0;
-    for (int k = 2; k >= 0; --k)
-      c = c * static_cast<long long>(CELLS) +
-          std::min(std::max(static_cast<long long>(std::floor(lamda[k] * CELLS)), 0LL), 255LL);
+    for (int k = 2; k >= 0; --k) {
+      const long long along = static_cast<long long>(std::floor(lamda[k] * CELLS));
+      c = c * CELLS + std::min(std::max(along, 0LL), CELLS - 1);
+    }
     cell[i] = c;
   }
   std::vector<int> order(nlocal);    // order[k]: the atom that goes to place k

@@ -712,19 +712,14 @@ void PairHardOverlap::find_images(int nlocal, int nall)
 // lists of its ghosts and of its owned atoms with images.
 void PairHardOverlap::list_phase_atoms(int nlocal)
 {
-  const int nall = nlocal + atom->nghost;
-  if (static_cast<int>(listed.size()) < nall) listed.resize(nall, 0);
-  if (++listing == 0) {    // (after 2^32 phases: start the marks again)
-    std::fill(listed.begin(), listed.end(), 0);
-    listing = 1;
-  }
+  listed.begin(nlocal + atom->nghost);
   phase_ghosts.clear();
   phase_imaged.clear();
   const auto &entries = solver.contacts();
   for (std::size_t k = solver.phase_begin(); k < entries.size(); ++k)
     for (const int p : {entries[k].i, entries[k].j}) {
-      if (listed[p] == listing) continue;
-      listed[p] = listing;
+      if (listed.marked(p)) continue;
+      listed.mark(p);
       if (!direct_images) continue;
       if (p >= nlocal)
         phase_ghosts.push_back(p);
@@ -742,12 +737,7 @@ void PairHardOverlap::exchange(decltype(comm_mode) mode)
 {
   comm_mode = mode;
   if (!direct_images) {
-    const int nall = atom->nlocal + atom->nghost;
-    if (static_cast<int>(fresh.size()) < nall) fresh.resize(nall, 0);
-    if (++exchange_stamp == 0) {    // (after 2^32 exchanges: start the marks again)
-      std::fill(fresh.begin(), fresh.end(), 0);
-      exchange_stamp = 1;
-    }
+    fresh.begin(atom->nlocal + atom->nghost);
     wetagg::compat::forward_comm(comm, this);
     return;
   }
@@ -807,18 +797,18 @@ int PairHardOverlap::pack_forward_comm(int n, int *list, double *buf, int /*pbc_
   // the rows the phase changed: its owned particles', and the ghosts' this exchange
   // brought (a later swap passes them on to their images)
   const int nlocal = atom->nlocal;
-  auto changed = [&](int j) { return j < nlocal ? listed[j] == listing : fresh[j] == exchange_stamp; };
+  auto changed = [&](int j) { return j < nlocal ? listed.marked(j) : fresh.marked(j); };
   return wetagg::pack_changed_rows(n, list, exchanged_rows(), exchanged_width(), changed, buf);
 }
 
 void PairHardOverlap::unpack_forward_comm(int n, int first, double *buf)
 {
   if (comm_mode == COMM_WINDOW || comm_mode == COMM_IMAGES) {
-    for (int i = first; i < first + n; ++i) {
+    for (int k = 0; k < n; ++k) {
       if (comm_mode == COMM_WINDOW)
-        chain_window[i] = buf[i - first];
+        chain_window[first + k] = buf[k];
       else
-        images.set_source(i, static_cast<int>(buf[i - first]));
+        images.set_source(first + k, static_cast<int>(buf[k]));
     }
     return;
   }
@@ -830,7 +820,7 @@ void PairHardOverlap::unpack_forward_comm(int n, int first, double *buf)
     if (comm_mode == COMM_INCREMENTS && (dst[0] != row[0] || dst[1] != row[1] || dst[2] != row[2]))
       solver.mark_moved(i);
     std::copy_n(row, width, dst);
-    fresh[i] = exchange_stamp;
+    fresh.mark(i);
   });
 }
 

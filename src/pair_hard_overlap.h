@@ -16,6 +16,7 @@ PairStyle(hard/overlap,PairHardOverlap);
 #include "core/ghost_images.h"
 #include "core/hard_collision.h"
 #include "core/overlap_stats.h"
+#include "core/stamp_marks.h"
 #include "fault_watch.h"
 #include "pair.h"
 
@@ -91,11 +92,9 @@ class PairHardOverlap : public Pair {
   wetagg::GhostImages images;
   std::vector<int> phase_ghosts;    // the ghosts in the phase's pairs
   std::vector<int> phase_imaged;    // the phase's owned particles that have images
-  std::vector<unsigned> listed;     // list_phase_atoms(): the phase that listed each atom last
-  unsigned listing = 0;
-  // several ranks: the exchange that last brought each ghost's row (passed on to its images)
-  std::vector<unsigned> fresh;
-  unsigned exchange_stamp = 0;
+  wetagg::StampMarks listed;        // list_phase_atoms(): the atoms of the current phase
+  // several ranks: the ghosts whose rows the current exchange brought (passed on to images)
+  wetagg::StampMarks fresh;
   void find_images(int nlocal, int nall);
   void list_phase_atoms(int nlocal);
   void exchange(decltype(comm_mode) mode);
