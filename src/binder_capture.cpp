@@ -35,7 +35,7 @@ int parse_capture(LAMMPS *lmp, const char *style, int narg, char **arg, int iarg
   return 3;
 }
 
-void count_wet_contacts(LAMMPS *lmp, NeighList *list, int groupbit, std::vector<int> &touching)
+void count_wet_contacts(LAMMPS *lmp, const NeighborPairs &list, int groupbit, std::vector<int> &touching)
 {
   const Atom *atom = lmp->atom;
   double **x = atom->x;
@@ -43,11 +43,11 @@ void count_wet_contacts(LAMMPS *lmp, NeighList *list, int groupbit, std::vector<
   const double *radius = atom->radius;
   const int nlocal = atom->nlocal;
   touching.assign(nlocal, 0);
-  for (int ii = 0; ii < list->inum; ++ii) {
-    const int i = list->ilist[ii];
+  for (int ii = 0; ii < list.inum; ++ii) {
+    const int i = list.ilist[ii];
     const bool wet_i = mask[i] & groupbit;
-    const int *jlist = list->firstneigh[i];
-    for (int jj = 0; jj < list->numneigh[i]; ++jj) {
+    const int *jlist = list.firstneigh[i];
+    for (int jj = 0; jj < list.numneigh[i]; ++jj) {
       const int j = jlist[jj] & NEIGHMASK;
       const bool wet_j = mask[j] & groupbit;
       if (wet_i == wet_j) continue;

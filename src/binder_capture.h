@@ -10,13 +10,10 @@
 #ifndef WETAGG_BINDER_CAPTURE_H
 #define WETAGG_BINDER_CAPTURE_H
 
+#include "neighbor_pairs.h"
 #include "pointers.h"
 
 #include <vector>
-
-namespace LAMMPS_NS {
-class NeighList;
-}
 
 namespace wetagg {
 
@@ -38,7 +35,7 @@ int parse_capture(LAMMPS_NS::LAMMPS *lmp, const char *style, int narg, char **ar
 // Per owned atom outside the group (groupbit): the group atoms it overlaps, over a newton-off
 // list (a pair with a ghost is also listed by the ghost's owner, so each owned end is
 // counted once). Group members get 0.
-void count_wet_contacts(LAMMPS_NS::LAMMPS *lmp, LAMMPS_NS::NeighList *list, int groupbit,
+void count_wet_contacts(LAMMPS_NS::LAMMPS *lmp, const NeighborPairs &list, int groupbit,
                         std::vector<int> &touching);
 
 // Wets the owned atoms with touching >= rule.contacts: mask (release bits cleared, groupbit

@@ -32,6 +32,7 @@
 #include "modify.h"
 #include "neigh_list.h"
 #include "neighbor.h"
+#include "pair_hard_overlap.h"
 #include "update.h"
 #include "utils.h"
 #include "wetagg_compat.h"
@@ -70,17 +71,17 @@ double inertia_factor(int dimension)
 // 'or_equal'): each pair with a ghost is also listed by the ghost's owner, so only the
 // owner of the smaller ID visits it, as the holder (owned), with the other end as listed
 template <class Accept, class Visit>
-void each_pair_once(const Atom *atom, const NeighList *list, double extra, bool or_equal,
+void each_pair_once(const Atom *atom, const wetagg::NeighborPairs &list, double extra, bool or_equal,
                     Accept accept, Visit visit)
 {
   double **x = atom->x;
   const double *radius = atom->radius;
   const tagint *tag = atom->tag;
   const int nlocal = atom->nlocal;
-  for (int ii = 0; ii < list->inum; ++ii) {
-    const int i = list->ilist[ii];
-    const int *jlist = list->firstneigh[i];
-    for (int jj = 0; jj < list->numneigh[i]; ++jj) {
+  for (int ii = 0; ii < list.inum; ++ii) {
+    const int i = list.ilist[ii];
+    const int *jlist = list.firstneigh[i];
+    for (int jj = 0; jj < list.numneigh[i]; ++jj) {
       const int j = jlist[jj] & NEIGHMASK;
       if (tag[i] == tag[j] || !accept(i, j)) continue;
       const double d[3] = {x[j][0] - x[i][0], x[j][1] - x[i][1], x[j][2] - x[i][2]};
@@ -99,7 +100,7 @@ void each_pair_once(const Atom *atom, const NeighList *list, double extra, bool 
 FixBinderBridges::FixBinderBridges(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), law(LAW_CONSTANT), tau(0.0), viscosity(0.0), hmin(0.0), tangential(true),
     contacts(false), centripetal(false), speculative(false), forces(false), rupture(-1.0), form(0.0), tolerance(1e-8), max_iterations(1000), nbridge(nullptr),
-    partner(nullptr), impulse(nullptr), list(nullptr), exchange(this), comm_data(nullptr), comm_width(0),
+    partner(nullptr), impulse(nullptr), list(nullptr), pair_lists(nullptr), exchange(this), comm_data(nullptr), comm_width(0),
     nbridges(0.0), ruptures(0.0), formations(0.0), dissipated(0.0), rotations(0.0), omega_z(0.0),
     last_iterations(0),
     last_residual(0.0), last_held(0), warned_contacts(false), last_solve_step(-1), initialised(0), warned(false), rmax(0.0),
@@ -299,12 +300,23 @@ void FixBinderBridges::init()
     if ((mask[i] & groupbit) && !(atom->radius[i] > 0.0 && atom->rmass[i] > 0.0))
       error->one(FLERR, "Fix {}: atom {} has diameter {} and mass {}; bridged atoms need both "
                  "positive", style, atom->tag[i], 2.0 * atom->radius[i], atom->rmass[i]);
-  wetagg::compat::request_size_newtoff_list(neighbor, this, instance_me);
+  // pair_style hard/overlap's own list holds the pairs a list requested here would: share
+  // it where the style makes one (its init comes first), else ask LAMMPS for a list
+  list = nullptr;
+  pair_lists = dynamic_cast<PairHardOverlap *>(force->pair);
+  if (pair_lists && !pair_lists->makes_own_list()) pair_lists = nullptr;
+  if (!pair_lists) wetagg::compat::request_size_newtoff_list(neighbor, this, instance_me);
 }
 
 void FixBinderBridges::init_list(int, NeighList *ptr)
 {
   list = ptr;
+}
+
+wetagg::NeighborPairs FixBinderBridges::pairs()
+{
+  if (pair_lists) return pair_lists->neighbors();
+  return list ? wetagg::NeighborPairs::of(list) : wetagg::NeighborPairs();
 }
 
 /* ----------------------------------------------------------------------
@@ -475,7 +487,7 @@ void FixBinderBridges::sync_ghosts()
 void FixBinderBridges::capture_dry_atoms()
 {
   const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
-  wetagg::count_wet_contacts(lmp, list, groupbit, touching);
+  wetagg::count_wet_contacts(lmp, pairs(), groupbit, touching);
   int local = 0, total = 0;
   for (int i = 0; i < nlocal; ++i)
     if (touching[i] >= capture.contacts) ++local;
@@ -556,9 +568,9 @@ void FixBinderBridges::update_topology(int &nrupt, int &nform)
   }
 
   // formation: group pairs within 'form' of contact without a bridge
-  if (list) {
+  {
     auto both_wet = [&](int i, int j) { return (mask[i] & groupbit) && (mask[j] & groupbit); };
-    each_pair_once(atom, list, form, true, both_wet, [&](int holder, int other) {
+    each_pair_once(atom, pairs(), form, true, both_wet, [&](int holder, int other) {
       if (find_bridge(holder, tag[other]) >= 0) return;
       if (nbridge[holder] >= MAXBRIDGE)
         error->one(FLERR, "Fix {}: atom {} would hold more than {} bridges (to atoms with larger "
@@ -586,7 +598,8 @@ void FixBinderBridges::update_topology(int &nrupt, int &nform)
 void FixBinderBridges::find_touches()
 {
   touches.clear();
-  if (!(contacts || speculative) || !list) return;
+  if (!(contacts || speculative)) return;
+  const wetagg::NeighborPairs list = pairs();
   const int *mask = atom->mask;
   const tagint *tag = atom->tag;
   auto one_wet = [&](int i, int j) {

@@ -93,7 +93,9 @@ class FixBinderBridges : public Fix {
   tagint **partner;
   double **impulse;
 
-  class NeighList *list;
+  class NeighList *list;                  // LAMMPS's list, where the fix asked for one
+  class PairHardOverlap *pair_lists;      // else the pair style whose own list it shares
+  wetagg::NeighborPairs pairs();
   wetagg::BridgeNetwork network;
 
   // the core's communication interface, implemented by this fix (a member rather than a

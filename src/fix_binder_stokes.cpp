@@ -26,8 +26,7 @@
 #include "group_frame.h"
 #include "lees_edwards.h"
 #include "modify.h"
-#include "neigh_list.h"
-#include "pair.h"
+#include "pair_hard_overlap.h"
 #include "update.h"
 #include "utils.h"
 #include "wetagg_output.h"
@@ -312,6 +311,8 @@ void FixBinderStokes::end_of_step()
 
 int FixBinderStokes::capture_dry_atoms()
 {
-  wetagg::count_wet_contacts(lmp, force->pair->list, groupbit, touching);
+  // (init() made sure the style is there, alone or under pair_style hybrid)
+  auto *pair = static_cast<PairHardOverlap *>(force->pair_match("hard/overlap", 1));
+  wetagg::count_wet_contacts(lmp, pair->neighbors(), groupbit, touching);
   return wetagg::wet_atoms(lmp, touching, capture, groupbit, release_bits, centre);
 }

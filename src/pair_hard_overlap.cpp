@@ -42,7 +42,7 @@ enum { NCOLL = 0, NFRESH, OVERLAP_SUM, NSWEEPS, NUNCONVERGED, NDEEP, DEEPEST, NE
 PairHardOverlap::PairHardOverlap(LAMMPS *lmp) :
     Pair(lmp), restitution(nullptr), drag_groupbits(0), rule(RULE_CONTACT), chains(false), max_sweeps(100), tolerance(1e-6), comm_mode(COMM_COUNTS),
     sweeps_done(0), unconverged_steps(0), cascades(0), last_solve_step(-1), activation(1e-9), separation(0.0), reach(0.0),
-    whole_network(true), max_overlap(0.5), faults(lmp)
+    whole_network(true), max_overlap(0.5), faults(lmp), list_choice(LIST_OWN)
 {
   // the most per atom: coupling sums (increments: 3), and a count in front of each message
   // (core/changed_rows.h)
@@ -103,10 +103,11 @@ void PairHardOverlap::settings(int narg, char **arg)
         strcmp(arg[iarg], "tolerance") == 0 || strcmp(arg[iarg], "separate") == 0 ||
         strcmp(arg[iarg], "network") == 0 || strcmp(arg[iarg], "maxoverlap") == 0 ||
         strcmp(arg[iarg], "warm") == 0 || strcmp(arg[iarg], "chains") == 0 ||
-        strcmp(arg[iarg], "reach") == 0;
+        strcmp(arg[iarg], "reach") == 0 || strcmp(arg[iarg], "neighbors") == 0;
     if (!known)
       error->all(FLERR, "Unknown pair style hard/overlap keyword '{}' (expected rule, chains, "
-                 "reach, sweeps, tolerance, separate, network, maxoverlap or warm)", arg[iarg]);
+                 "reach, sweeps, tolerance, separate, network, maxoverlap, warm or neighbors)",
+                 arg[iarg]);
     if (iarg + 2 > narg)
       error->all(FLERR, "Pair style hard/overlap keyword '{}' needs a value", arg[iarg]);
     if (strcmp(arg[iarg], "sweeps") == 0) {
@@ -132,6 +133,8 @@ void PairHardOverlap::settings(int narg, char **arg)
                    "contact distance)", arg[iarg + 1]);
     } else if (strcmp(arg[iarg], "network") == 0) {
       whole_network = first_of(arg[iarg], arg[iarg + 1], "whole", "layers");
+    } else if (strcmp(arg[iarg], "neighbors") == 0) {
+      list_choice = first_of(arg[iarg], arg[iarg + 1], "own", "lammps") ? LIST_OWN : LIST_LAMMPS;
     } else if (strcmp(arg[iarg], "warm") == 0) {
       solver.set_warm_start(first_of(arg[iarg], arg[iarg + 1], "yes", "no"));
     } else if (strcmp(arg[iarg], "maxoverlap") == 0) {
@@ -237,7 +240,16 @@ void PairHardOverlap::init_style()
   if (!comm->ghost_velocity)
     error->all(FLERR, "Pair style hard/overlap requires ghost atoms to carry velocities: "
                "use 'comm_modify vel yes'");
-  wetagg::compat::request_size_newtoff_list(neighbor, this, instance_me);
+  // the style's own neighbor list holds the pairs LAMMPS's would, unless LAMMPS's would
+  // leave some out or cover only some types: exclusions, an include group, molecules
+  // (special bonds), or this style as one of pair_style hybrid's
+  // (the exclusion lists themselves: Neighbor::init, which sets its 'exclude' from them,
+  // comes after this)
+  const bool excluding = neighbor->nex_type || neighbor->nex_group || neighbor->nex_mol;
+  own_list = list_choice == LIST_OWN && force->pair == this && !excluding && !neighbor->includegroup &&
+      atom->molecular == Atom::ATOMIC;
+  own_pairs_build = -1;
+  if (!own_list) wetagg::compat::request_size_newtoff_list(neighbor, this, instance_me);
 
   // particles integrated by fix binder/stokes, or held by the bridges of fix
   // binder/bridges, do not fly free after a collision
@@ -284,6 +296,17 @@ void PairHardOverlap::init_style()
                widest, neighbor->skin);
 }
 
+wetagg::NeighborPairs PairHardOverlap::neighbors()
+{
+  if (!own_list) return wetagg::NeighborPairs::of(list);
+  // (every neighbor build counts one call, the setup's too; atoms change places only then)
+  if (own_pairs_build != neighbor->ncalls) {
+    own_pairs.build(atom->x, atom->radius, atom->nlocal, atom->nlocal + atom->nghost, neighbor->skin);
+    own_pairs_build = neighbor->ncalls;
+  }
+  return wetagg::NeighborPairs{own_pairs.owned(), own_pairs.ilist(), own_pairs.numneigh(), own_pairs.firstneigh()};
+}
+
 double PairHardOverlap::init_one(int i, int j)
 {
   if (!setflag[i][j])
@@ -321,10 +344,11 @@ void PairHardOverlap::compute(int eflag, int vflag)
   faults.begin_step();
   faults.check_atoms("hard/overlap");
 
-  const int inum = list->inum;
-  const int *ilist = list->ilist;
-  const int *numneigh = list->numneigh;
-  int **firstneigh = list->firstneigh;
+  const wetagg::NeighborPairs pairs = neighbors();
+  const int inum = pairs.inum;
+  const int *ilist = pairs.ilist;
+  const int *numneigh = pairs.numneigh;
+  int **firstneigh = pairs.firstneigh;
 
   // 1. every pair that overlaps after the drift and approaches
   wetagg::PairContact c;
@@ -461,10 +485,11 @@ bool PairHardOverlap::next_chain_round(int nlocal, double fastest)
   solver.clear();
   int added_local = 0;
   wetagg::PairContact c;
-  for (int ii = 0; ii < list->inum; ++ii) {
-    const int i = list->ilist[ii];
-    const int *jlist = list->firstneigh[i];
-    for (int jj = 0; jj < list->numneigh[i]; ++jj) {
+  const wetagg::NeighborPairs pairs = neighbors();
+  for (int ii = 0; ii < pairs.inum; ++ii) {
+    const int i = pairs.ilist[ii];
+    const int *jlist = pairs.firstneigh[i];
+    for (int jj = 0; jj < pairs.numneigh[i]; ++jj) {
       const int j = jlist[jj] & NEIGHMASK;
       if (!overlapping(i, j, x, v, radius, c)) continue;
       const double r = sqrt(c.rsq);
@@ -767,11 +792,12 @@ void PairHardOverlap::separate_binder_pairs(int nlocal)
   const int *mask = atom->mask;
   const double *radius = atom->radius, *rmass = atom->rmass;
   dx.assign(3 * static_cast<size_t>(nlocal), 0.0);
-  for (int ii = 0; ii < list->inum; ++ii) {
-    const int i = list->ilist[ii];
+  const wetagg::NeighborPairs pairs = neighbors();
+  for (int ii = 0; ii < pairs.inum; ++ii) {
+    const int i = pairs.ilist[ii];
     if (!(mask[i] & drag_groupbits)) continue;
-    const int *jlist = list->firstneigh[i];
-    for (int jj = 0; jj < list->numneigh[i]; ++jj) {
+    const int *jlist = pairs.firstneigh[i];
+    for (int jj = 0; jj < pairs.numneigh[i]; ++jj) {
       const int j = jlist[jj] & NEIGHMASK;
       if (!(mask[j] & drag_groupbits)) continue;
       const double delta[3] = {x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]};

@@ -16,8 +16,10 @@ PairStyle(hard/overlap,PairHardOverlap);
 #include "core/ghost_images.h"
 #include "core/hard_collision.h"
 #include "core/overlap_stats.h"
+#include "core/size_neighbors.h"
 #include "core/stamp_marks.h"
 #include "fault_watch.h"
+#include "neighbor_pairs.h"
 #include "pair.h"
 
 #include <cfloat>
@@ -47,6 +49,12 @@ class PairHardOverlap : public Pair {
   // statistics of the last step on this rank (pairs with a ghost count one half)
   const wetagg::OverlapStats &step_stats() const { return last_step; }
 
+  // The neighbor pairs (half, radius-sized cutoffs, newton off) as of LAMMPS's last
+  // neighbor build: the style's own list (core/size_neighbors.h), made again after each
+  // build, or LAMMPS's where the style cannot make its own (see init_style).
+  wetagg::NeighborPairs neighbors();
+  bool makes_own_list() const { return own_list; }
+
  protected:
   double **restitution;             // e[I][J]
   int drag_groupbits;               // groups of fix binder/stokes (no free-flight correction)
@@ -74,6 +82,10 @@ class PairHardOverlap : public Pair {
   double max_overlap;               // overlap (of the contact distance) that warns (0: never)
   FaultWatch faults;                // non-finite or lost atoms, deep overlaps, unconverged steps
   wetagg::ContactSolver solver;
+  enum { LIST_OWN, LIST_LAMMPS } list_choice;    // keyword 'neighbors'
+  bool own_list = false;                         // this run uses the style's own list
+  wetagg::SizeNeighborList own_pairs;
+  bigint own_pairs_build = -1;                   // neighbor->ncalls it was made after
   std::vector<double> dv;           // velocity increments in a step, 3 per owned+ghost atom
   std::vector<double> dvy;          // increments of the extrapolated impulses (solver)
   std::vector<double> counts;       // coupling sums (ContactSolver::COUPLING_SUMS) per owned+ghost atom

@@ -6,7 +6,7 @@ add_executable(test_core unit/test_hard_collision.cpp unit/test_restitution_tabl
   unit/test_binder_network.cpp unit/test_bridge_network.cpp
   unit/test_affine_skin.cpp unit/test_fragments.cpp unit/test_warm_start.cpp
   unit/test_contact_weights.cpp unit/test_ghost_images.cpp unit/test_changed_rows.cpp
-  unit/test_stamp_marks.cpp)
+  unit/test_stamp_marks.cpp unit/test_size_neighbors.cpp)
 target_link_libraries(test_core PRIVATE wetagg_core GTest::gtest_main)
 target_compile_definitions(test_core PRIVATE WETAGG_POTENTIALS_DIR="${CMAKE_SOURCE_DIR}/potentials"
   WETAGG_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/unit/data")
@@ -73,6 +73,7 @@ wetagg_python_test(deck_bridge_kick deck/test_bridge_kick.py deck 900)
 wetagg_python_test(deck_agglomerate_load deck/test_agglomerate_load.py deck 600)
 wetagg_python_test(deck_fragments deck/test_fragments.py deck 300)
 wetagg_python_test(deck_neighbor_shear deck/test_neighbor_shear.py deck 600)
+wetagg_python_test(deck_own_neighbors deck/test_own_neighbors.py deck 600)
 wetagg_python_test(deck_chains deck/test_chains.py deck 300)
 wetagg_python_test(deck_rank_invariance deck/test_rank_invariance.py deck 1800)
 wetagg_python_test(deck_reproducible deck/test_reproducible.py deck 900)

@@ -1,10 +1,12 @@
 #!/usr/bin/env python3
-"""Benchmark (a report, not a test): neighbor-list rebuilds in shear. The paper's
-granular phase alone (10,000 disks at nu = 0.65, e = 0.5, 100 strain units;
-examples/hopkins-louge) with LAMMPS's own rebuild check (which rebuilds every step in a
-sheared box) and with fix neighbor/shear at two skins, interleaved in one invocation, one
-core; medians of the repeats' wall times (start-up included), neighbor builds, the time
-LAMMPS books for building lists, and the speed-up against the stock setting.
+"""Benchmark (a report, not a test): neighbor lists in shear. The paper's granular phase
+alone (10,000 disks at nu = 0.65, e = 0.5, 100 strain units; examples/hopkins-louge) with
+LAMMPS's own rebuild check (which rebuilds every step in a sheared box) and with fix
+neighbor/shear at three skins, the list built by LAMMPS or by pair_style hard/overlap itself
+(neighbors lammps / own), interleaved in one invocation, one core; medians of the repeats'
+wall times (start-up included), neighbor builds, the time LAMMPS books under Neigh (its own
+list builds; the style's own list is built within Pair), and the speed-up against LAMMPS's
+check and list.
 
   python3 examples/bench/bench_neighbor.py [--repeats 3] [--strain 100] [--write-doc doc/performance.md]
 """
@@ -20,17 +22,19 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 from bench import LMP, PLUGIN, SOURCE, median_and_all, report_table, run  # noqa: E402
 
-CASES = [("LAMMPS's check (every step), skin 0.3 d", "every", 0.3),
-         ("fix neighbor/shear, skin 0.3 d", "shear", 0.3),
-         ("fix neighbor/shear, skin 1.0 d", "shear", 1.0)]
+CASES = [("LAMMPS's check (every step), skin 0.3 d, LAMMPS's list", "every", 0.3, "lammps"),
+         ("LAMMPS's check (every step), skin 0.3 d, own list", "every", 0.3, "own"),
+         ("fix neighbor/shear, skin 0.3 d, own list", "shear", 0.3, "own"),
+         ("fix neighbor/shear, skin 0.5 d, own list", "shear", 0.5, "own"),
+         ("fix neighbor/shear, skin 1.0 d, own list", "shear", 1.0, "own")]
 
 
-def deck(strain, rebuild, skin):
+def deck(strain, rebuild, skin, neighbors):
     ld = math.sqrt(10000 * math.pi / 4 / 0.65)
     return [os.path.join(SOURCE, "examples", "hopkins-louge", "in.hopkins-louge"), "-var", "nu", "0.65",
             "-var", "e", "0.5", "-var", "Ld", f"{ld:.6f}", "-var", "f", "0.02", "-var", "strain", str(strain),
             "-var", "out", "hard", "-var", "save", "0", "-var", "final", "none.data",
-            "-var", "rebuild", rebuild, "-var", "skin", str(skin)]
+            "-var", "rebuild", rebuild, "-var", "skin", str(skin), "-var", "neighbors", neighbors]
 
 
 def main():
@@ -42,17 +46,17 @@ def main():
     wd = tempfile.mkdtemp(prefix="wetagg-bench-neighbor-")
     walls, builds, neigh = {}, {}, {}
     for _ in range(a.repeats):
-        for label, rebuild, skin in CASES:
-            args = deck(a.strain, rebuild, skin)
+        for label, rebuild, skin, neighbors in CASES:
+            args = deck(a.strain, rebuild, skin, neighbors)
             wall, out = run([LMP, "-in", args[0], "-log", "none", "-var", "plugin", PLUGIN] + args[1:], wd)
             walls.setdefault(label, []).append(wall)
             builds[label] = sum(int(b) for b in re.findall(r"Neighbor list builds = (\d+)", out))
             neigh.setdefault(label, []).append(
                 sum(float(t) for t in re.findall(r"^Neigh\s+\|\s+\S+\s+\|\s+\S+\s+\|\s+(\S+)", out, re.M)))
     base = statistics.median(walls[CASES[0][0]])
-    lines = [f"| rebuilds | wall time, median of {a.repeats} (s) | neighbor builds | building lists (s) | speed-up |",
+    lines = [f"| rebuilds, skin, list | wall time, median of {a.repeats} (s) | neighbor builds | LAMMPS's Neigh (s) | speed-up |",
              "|---|---|---|---|---|"]
-    for label, _, _ in CASES:
+    for label, *_ in CASES:
         text, med = median_and_all(walls[label])
         lines.append(f"| {label} | {text} | {builds[label]} | {statistics.median(neigh[label]):.2f} | "
                      f"{base / med:.2f} |")

@@ -1,0 +1,169 @@
+#include "size_neighbors.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace wetagg {
+
+namespace {
+// cells a little wider than the largest cutoff, so that rounding in the cell index can
+// never put a pair within the cutoff two cells apart
+constexpr double CELL_MARGIN = 1e-10;
+// at most this many cells per particle (plus a floor): a particle far from the others
+// (the bounding box is of all particles) makes the cells wider, not more numerous
+constexpr long long CELLS_PER_PARTICLE = 2;
+constexpr long long MIN_CELLS = 64;
+}    // namespace
+
+void SizeNeighborList::build(const double *const *x, const double *radius, int nowned, int nall,
+                             double skin)
+{
+  // the bounding box of the finite positions (a non-finite one, which the pair style
+  // reports as an error, lands in a corner cell and pairs with nothing)
+  double lo[3] = {0.0, 0.0, 0.0}, hi[3] = {0.0, 0.0, 0.0}, rmax = 0.0;
+  bool first = true;
+  for (int p = 0; p < nall; ++p) {
+    rmax = std::max(rmax, radius[p]);
+    if (!(std::isfinite(x[p][0]) && std::isfinite(x[p][1]) && std::isfinite(x[p][2]))) continue;
+    for (int d = 0; d < 3; ++d) {
+      lo[d] = first ? x[p][d] : std::min(lo[d], x[p][d]);
+      hi[d] = first ? x[p][d] : std::max(hi[d], x[p][d]);
+    }
+    first = false;
+  }
+  const double reach = (2.0 * rmax + skin) * (1.0 + CELL_MARGIN);
+  const double most = static_cast<double>(std::max(MIN_CELLS, CELLS_PER_PARTICLE * nall));
+  double width = reach > 0.0 && std::isfinite(reach) ? reach : 1.0;
+  double extent[3];
+  for (int d = 0; d < 3; ++d) {
+    extent[d] = hi[d] - lo[d];    // (finite or +inf)
+    if (extent[d] / most > width) width = extent[d] / most;    // at most 'most' cells along d
+  }
+  double total = 0.0;
+  while (true) {
+    total = 1.0;
+    for (int d = 0; d < 3; ++d) {
+      const double along = std::isfinite(extent[d]) ? std::floor(extent[d] / width) : 1.0;
+      cells_[d] = static_cast<int>(std::max(1.0, along));
+      total *= cells_[d];
+    }
+    if (total <= most) break;
+    width *= 2.0;
+  }
+  double scale[3];
+  for (int d = 0; d < 3; ++d) scale[d] = extent[d] > 0.0 && std::isfinite(extent[d]) ? cells_[d] / extent[d] : 0.0;
+  // (written so that NaN lands in cell 0)
+  auto cell_index = [&](int d, double v) {
+    const double t = (v - lo[d]) * scale[d];
+    return t >= 0.0 ? (t < cells_[d] ? static_cast<int>(t) : cells_[d] - 1) : 0;
+  };
+
+  // the particles in cell order (ascending index within a cell), packed with their radii
+  const int ncells = static_cast<int>(total);
+  cell_of_.resize(nall);
+  cell_start_.assign(ncells + 1, 0);
+  for (int p = 0; p < nall; ++p) {
+    const int c = (cell_index(2, x[p][2]) * cells_[1] + cell_index(1, x[p][1])) * cells_[0] + cell_index(0, x[p][0]);
+    cell_of_[p] = c;
+    ++cell_start_[c + 1];
+  }
+  for (int c = 0; c < ncells; ++c) cell_start_[c + 1] += cell_start_[c];
+  order_.resize(nall);
+  packed_.resize(4 * static_cast<std::size_t>(nall));
+  {
+    std::vector<int> &fill = start_;    // (scratch until the list is made)
+    fill.assign(cell_start_.begin(), cell_start_.end() - 1);
+    for (int p = 0; p < nall; ++p) {
+      const int s = fill[cell_of_[p]]++;
+      order_[s] = p;
+      double *q = &packed_[4 * static_cast<std::size_t>(s)];
+      q[0] = x[p][0];
+      q[1] = x[p][1];
+      q[2] = x[p][2];
+      q[3] = radius[p];
+    }
+  }
+
+  // Each pair is looked at once, from the particle (owned or ghost) that comes first in cell
+  // order: the rest of its own cell and the cells ahead of it (+x in its row, the row +y
+  // and, in space, the layer +z), and kept if one of the two is owned, under the lower
+  // index (so under the owned one of an owned particle and a ghost). A candidate is written
+  // and kept or overwritten by the next without a branch on the outcome: which candidates
+  // pair is close to random, and mispredicted branches were most of the time of a
+  // branching loop.
+  int kept = 0;
+  for (int cz = 0; cz < cells_[2]; ++cz)
+    for (int cy = 0; cy < cells_[1]; ++cy)
+      for (int cx = 0; cx < cells_[0]; ++cx) {
+        const int c = (cz * cells_[1] + cy) * cells_[0] + cx;
+        if (cell_start_[c] == cell_start_[c + 1]) continue;
+        // the cells ahead, as ranges of slots: a row's cells are consecutive, and so are
+        // their slots; the first range (this cell after the particle, then the cell +x)
+        // starts at each particle
+        int ranges[5][2], nranges = 1, width = 0;
+        ranges[0][1] = cell_start_[c + (cx + 1 < cells_[0] ? 2 : 1)];
+        auto add_row = [&](int z, int y) {
+          if (z >= cells_[2] || y < 0 || y >= cells_[1]) return;
+          const int row = (z * cells_[1] + y) * cells_[0];
+          ranges[nranges][0] = cell_start_[row + std::max(cx - 1, 0)];
+          ranges[nranges][1] = cell_start_[row + std::min(cx + 1, cells_[0] - 1) + 1];
+          width += ranges[nranges][1] - ranges[nranges][0];
+          ++nranges;
+        };
+        add_row(cz, cy + 1);
+        for (int y = cy - 1; y <= cy + 1; ++y) add_row(cz + 1, y);
+        width += ranges[0][1] - cell_start_[c];
+        if (pairs_.size() < 2 * static_cast<std::size_t>(kept + width) * (cell_start_[c + 1] - cell_start_[c]))
+          pairs_.resize(4 * static_cast<std::size_t>(kept + width) * (cell_start_[c + 1] - cell_start_[c]));
+        int *out = pairs_.data();
+        for (int s0 = cell_start_[c]; s0 < cell_start_[c + 1]; ++s0) {
+          const int a = order_[s0];
+          const double *qa = &packed_[4 * static_cast<std::size_t>(s0)];
+          const double xa = qa[0], ya = qa[1], za = qa[2], ra = qa[3];
+          ranges[0][0] = s0 + 1;
+          for (int r = 0; r < nranges; ++r)
+            for (int s = ranges[r][0]; s < ranges[r][1]; ++s) {
+              const int b = order_[s];
+              const double *q = &packed_[4 * static_cast<std::size_t>(s)];
+              const double dx = xa - q[0], dy = ya - q[1], dz = za - q[2], cut = (ra + q[3]) + skin;
+              const int lo = std::min(a, b);
+              out[2 * kept] = lo;
+              out[2 * kept + 1] = a + b - lo;
+              kept += (lo < nowned) & (dx * dx + dy * dy + dz * dz <= cut * cut);
+            }
+        }
+      }
+
+  // the pairs under their lower index, each list in ascending index of the other end
+  numneigh_.assign(nowned, 0);
+  for (int k = 0; k < kept; ++k) ++numneigh_[pairs_[2 * k]];
+  start_.resize(nowned);
+  for (int i = 0, at = 0; i < nowned; ++i) {
+    start_[i] = at;
+    at += numneigh_[i];
+  }
+  neighbors_.resize(std::max(kept, 1));
+  {
+    std::vector<int> &fill = cell_of_;    // (no longer needed)
+    fill.assign(start_.begin(), start_.end());
+    for (int k = 0; k < kept; ++k) neighbors_[fill[pairs_[2 * k]]++] = pairs_[2 * k + 1];
+  }
+  for (int i = 0; i < nowned; ++i) {
+    int *mine = neighbors_.data() + start_[i];    // (a few each: insertion)
+    for (int a = 1; a < numneigh_[i]; ++a) {
+      const int j = mine[a];
+      int b = a;
+      for (; b > 0 && mine[b - 1] > j; --b) mine[b] = mine[b - 1];
+      mine[b] = j;
+    }
+  }
+
+  ilist_.resize(nowned);
+  firstneigh_.resize(nowned);
+  for (int i = 0; i < nowned; ++i) {
+    ilist_[i] = i;
+    firstneigh_[i] = neighbors_.data() + start_[i];
+  }
+}
+
+}    // namespace wetagg
