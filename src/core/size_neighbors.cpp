@@ -134,29 +134,32 @@ void SizeNeighborList::build(const double *const *x, const double *radius, int n
         }
       }
 
-  // the pairs under their lower index, each list in ascending index of the other end
+  // the pairs under their lower index, each list in ascending index of the other end: the
+  // pairs in ascending order of their upper end first (a counting sort, which has no
+  // branches to mispredict, as sorting each short list had), then each put under its
+  // lower end in that order
   numneigh_.assign(nowned, 0);
-  for (int k = 0; k < kept; ++k) ++numneigh_[pairs_[2 * k]];
+  upper_start_.assign(static_cast<std::size_t>(nall) + 1, 0);
+  for (int k = 0; k < kept; ++k) {
+    ++numneigh_[pairs_[2 * k]];
+    ++upper_start_[pairs_[2 * k + 1] + 1];
+  }
+  for (int p = 0; p < nall; ++p) upper_start_[p + 1] += upper_start_[p];
+  by_upper_.resize(2 * static_cast<std::size_t>(std::max(kept, 1)));
+  for (int k = 0; k < kept; ++k) {
+    const int at = upper_start_[pairs_[2 * k + 1]]++;
+    by_upper_[2 * at] = pairs_[2 * k];
+    by_upper_[2 * at + 1] = pairs_[2 * k + 1];
+  }
   start_.resize(nowned);
   for (int i = 0, at = 0; i < nowned; ++i) {
     start_[i] = at;
     at += numneigh_[i];
   }
   neighbors_.resize(std::max(kept, 1));
-  {
-    std::vector<int> &fill = cell_of_;    // (no longer needed)
-    fill.assign(start_.begin(), start_.end());
-    for (int k = 0; k < kept; ++k) neighbors_[fill[pairs_[2 * k]]++] = pairs_[2 * k + 1];
-  }
-  for (int i = 0; i < nowned; ++i) {
-    int *mine = neighbors_.data() + start_[i];    // (a few each: insertion)
-    for (int a = 1; a < numneigh_[i]; ++a) {
-      const int j = mine[a];
-      int b = a;
-      for (; b > 0 && mine[b - 1] > j; --b) mine[b] = mine[b - 1];
-      mine[b] = j;
-    }
-  }
+  std::vector<int> &fill = cell_of_;    // (no longer needed)
+  fill.assign(start_.begin(), start_.end());
+  for (int k = 0; k < kept; ++k) neighbors_[fill[by_upper_[2 * k]]++] = by_upper_[2 * k + 1];
 
   ilist_.resize(nowned);
   firstneigh_.resize(nowned);
