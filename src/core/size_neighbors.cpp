@@ -113,8 +113,10 @@ void SizeNeighborList::build(const double *const *x, const double *radius, int n
         add_row(cz, cy + 1);
         for (int y = cy - 1; y <= cy + 1; ++y) add_row(cz + 1, y);
         width += ranges[0][1] - cell_start_[c];
-        if (pairs_.size() < 2 * static_cast<std::size_t>(kept + width) * (cell_start_[c + 1] - cell_start_[c]))
-          pairs_.resize(4 * static_cast<std::size_t>(kept + width) * (cell_start_[c + 1] - cell_start_[c]));
+        // room for every candidate of the cell's particles (2 numbers each), doubling
+        const std::size_t need =
+            2 * (static_cast<std::size_t>(kept) + static_cast<std::size_t>(width) * (cell_start_[c + 1] - cell_start_[c]));
+        if (pairs_.size() < need) pairs_.resize(std::max(need, 2 * pairs_.size()));
         int *out = pairs_.data();
         for (int s0 = cell_start_[c]; s0 < cell_start_[c + 1]; ++s0) {
           const int a = order_[s0];
@@ -145,12 +147,9 @@ void SizeNeighborList::build(const double *const *x, const double *radius, int n
     ++upper_start_[pairs_[2 * k + 1] + 1];
   }
   for (int p = 0; p < nall; ++p) upper_start_[p + 1] += upper_start_[p];
-  by_upper_.resize(2 * static_cast<std::size_t>(std::max(kept, 1)));
-  for (int k = 0; k < kept; ++k) {
-    const int at = upper_start_[pairs_[2 * k + 1]]++;
-    by_upper_[2 * at] = pairs_[2 * k];
-    by_upper_[2 * at + 1] = pairs_[2 * k + 1];
-  }
+  // (the lower ends, bucketed by upper end: upper_start_ then holds each bucket's end)
+  by_upper_.resize(std::max(kept, 1));
+  for (int k = 0; k < kept; ++k) by_upper_[upper_start_[pairs_[2 * k + 1]]++] = pairs_[2 * k];
   start_.resize(nowned);
   for (int i = 0, at = 0; i < nowned; ++i) {
     start_[i] = at;
@@ -159,7 +158,8 @@ void SizeNeighborList::build(const double *const *x, const double *radius, int n
   neighbors_.resize(std::max(kept, 1));
   std::vector<int> &fill = cell_of_;    // (no longer needed)
   fill.assign(start_.begin(), start_.end());
-  for (int k = 0; k < kept; ++k) neighbors_[fill[by_upper_[2 * k]]++] = by_upper_[2 * k + 1];
+  for (int upper = 0, k = 0; upper < nall; ++upper)
+    for (; k < upper_start_[upper]; ++k) neighbors_[fill[by_upper_[k]]++] = upper;
 
   ilist_.resize(nowned);
   firstneigh_.resize(nowned);
