@@ -147,9 +147,14 @@ void SizeNeighborList::build(const double *const *x, const double *radius, int n
     ++upper_start_[pairs_[2 * k + 1] + 1];
   }
   for (int p = 0; p < nall; ++p) upper_start_[p + 1] += upper_start_[p];
-  // (the lower ends, bucketed by upper end: upper_start_ then holds each bucket's end)
-  by_upper_.resize(std::max(kept, 1));
-  for (int k = 0; k < kept; ++k) by_upper_[upper_start_[pairs_[2 * k + 1]]++] = pairs_[2 * k];
+  // (both ends, so that the scatter below is one loop: a loop over each upper end's few
+  // pairs mispredicted its exit every time, a seventh of the build)
+  by_upper_.resize(2 * static_cast<std::size_t>(std::max(kept, 1)));
+  for (int k = 0; k < kept; ++k) {
+    const int at = upper_start_[pairs_[2 * k + 1]]++;
+    by_upper_[2 * at] = pairs_[2 * k];
+    by_upper_[2 * at + 1] = pairs_[2 * k + 1];
+  }
   start_.resize(nowned);
   for (int i = 0, at = 0; i < nowned; ++i) {
     start_[i] = at;
@@ -158,8 +163,7 @@ void SizeNeighborList::build(const double *const *x, const double *radius, int n
   neighbors_.resize(std::max(kept, 1));
   std::vector<int> &fill = cell_of_;    // (no longer needed)
   fill.assign(start_.begin(), start_.end());
-  for (int upper = 0, k = 0; upper < nall; ++upper)
-    for (; k < upper_start_[upper]; ++k) neighbors_[fill[by_upper_[k]]++] = upper;
+  for (int k = 0; k < kept; ++k) neighbors_[fill[by_upper_[2 * k]]++] = by_upper_[2 * k + 1];
 
   ilist_.resize(nowned);
   firstneigh_.resize(nowned);

@@ -47,7 +47,7 @@ class SizeNeighborList {
   std::vector<int> order_, cell_of_, cell_start_;
   std::vector<double> packed_;    // x, y, z, radius per slot
   std::vector<int> pairs_;        // the pairs found, lower index first
-  std::vector<int> upper_start_, by_upper_;    // their lower ends in ascending order of the upper end
+  std::vector<int> upper_start_, by_upper_;    // the same in ascending order of the upper end
   int cells_[3] = {1, 1, 1};
 };
 
