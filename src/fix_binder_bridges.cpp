@@ -305,6 +305,7 @@ void FixBinderBridges::init()
   list = nullptr;
   pair_lists = dynamic_cast<PairHardOverlap *>(force->pair);
   if (pair_lists && !pair_lists->makes_own_list()) pair_lists = nullptr;
+  if (pair_lists) pair_lists->want_neighbors();
   if (!pair_lists) wetagg::compat::request_size_newtoff_list(neighbor, this, instance_me);
 }
 

@@ -114,8 +114,11 @@ void FixBinderStokes::init()
       error->one(FLERR, "Fix {}: atom {} of group {} has diameter {}; viscosity needs positive "
                  "diameters", style, atom->tag[i], group->names[igroup], 2.0 * atom->radius[i]);
   }
-  if (capture.on() && !force->pair_match("hard/overlap", 1))
-    error->all(FLERR, "Fix {} capture needs pair_style hard/overlap (its contact list)", style);
+  if (capture.on()) {
+    auto *pair = static_cast<PairHardOverlap *>(force->pair_match("hard/overlap", 1));
+    if (!pair) error->all(FLERR, "Fix {} capture needs pair_style hard/overlap (its contact list)", style);
+    pair->want_neighbors();    // read at the end of the step, after the step's moves
+  }
 
   // the fix moves its atoms itself: no other integrator may move them too
   release_bits = 0;

@@ -42,7 +42,7 @@ enum { NCOLL = 0, NFRESH, OVERLAP_SUM, NSWEEPS, NUNCONVERGED, NDEEP, DEEPEST, NE
 PairHardOverlap::PairHardOverlap(LAMMPS *lmp) :
     Pair(lmp), restitution(nullptr), drag_groupbits(0), rule(RULE_CONTACT), chains(false), max_sweeps(100), tolerance(1e-6), comm_mode(COMM_COUNTS),
     sweeps_done(0), unconverged_steps(0), cascades(0), last_solve_step(-1), activation(1e-9), separation(0.0), reach(0.0),
-    whole_network(true), max_overlap(0.5), faults(lmp), list_choice(LIST_OWN)
+    whole_network(true), max_overlap(0.5), faults(lmp), list_choice(LIST_CONTACTS)
 {
   // the most per atom: coupling sums (increments: 3), and a count in front of each message
   // (core/changed_rows.h)
@@ -134,7 +134,15 @@ void PairHardOverlap::settings(int narg, char **arg)
     } else if (strcmp(arg[iarg], "network") == 0) {
       whole_network = first_of(arg[iarg], arg[iarg + 1], "whole", "layers");
     } else if (strcmp(arg[iarg], "neighbors") == 0) {
-      list_choice = first_of(arg[iarg], arg[iarg + 1], "own", "lammps") ? LIST_OWN : LIST_LAMMPS;
+      if (strcmp(arg[iarg + 1], "contacts") == 0)
+        list_choice = LIST_CONTACTS;
+      else if (strcmp(arg[iarg + 1], "own") == 0)
+        list_choice = LIST_OWN;
+      else if (strcmp(arg[iarg + 1], "lammps") == 0)
+        list_choice = LIST_LAMMPS;
+      else
+        error->all(FLERR, "Pair style hard/overlap neighbors '{}' is not 'contacts', 'own' or 'lammps'",
+                   arg[iarg + 1]);
     } else if (strcmp(arg[iarg], "warm") == 0) {
       solver.set_warm_start(first_of(arg[iarg], arg[iarg + 1], "yes", "no"));
     } else if (strcmp(arg[iarg], "maxoverlap") == 0) {
@@ -246,9 +254,14 @@ void PairHardOverlap::init_style()
   // (the exclusion lists themselves: Neighbor::init, which sets its 'exclude' from them,
   // comes after this)
   const bool excluding = neighbor->nex_type || neighbor->nex_group || neighbor->nex_mol;
-  own_list = list_choice == LIST_OWN && force->pair == this && !excluding && !neighbor->includegroup &&
+  own_list = list_choice != LIST_LAMMPS && force->pair == this && !excluding && !neighbor->includegroup &&
       atom->molecular == Atom::ATOMIC;
   own_pairs_build = -1;
+  // neighbors contacts: each step's pairs within reach of contact come from cells at that
+  // step's positions, unless something needs the list with its skin: chain rounds and the
+  // separation look again after the step's moves, and fixes that read neighbors() ask for
+  // it in their init (which comes after this)
+  contact_pairs_only = own_list && list_choice == LIST_CONTACTS && !chains && separation == 0.0;
   if (!own_list) wetagg::compat::request_size_newtoff_list(neighbor, this, instance_me);
 
   // particles integrated by fix binder/stokes, or held by the bridges of fix
@@ -290,10 +303,49 @@ void PairHardOverlap::init_style()
   // within the contact distance plus the skin when it is built
   double widest = 0.0;
   for (int t = 1; t <= ntypes; ++t) widest = MAX(widest, 2.0 * maxrad[t]);
+  contact_reach = reach * widest;
   if (reach > 0.0 && reach * widest > neighbor->skin)
     error->all(FLERR, "Pair style hard/overlap reach {} needs a neighbor skin of at least {} (reach "
                "times the largest contact distance, {}); the skin is {}", reach, reach * widest,
                widest, neighbor->skin);
+}
+
+// Says in the log where the pairs come from, once for each change (fixes' init, after this
+// style's, may ask for the list with its skin)
+void PairHardOverlap::setup()
+{
+  const int source = contact_pairs_only ? LIST_CONTACTS : own_list ? LIST_OWN : LIST_LAMMPS;
+  if (source == logged_source) return;
+  logged_source = source;
+  if (comm->me != 0) return;
+  if (source == LIST_CONTACTS)
+    utils::logmesg(lmp, "Pair hard/overlap: each step's pairs come from cells, within contact{} "
+                   "(neighbors contacts)\n", reach > 0.0 ? " and reach" : "");
+  else if (source == LIST_OWN)
+    utils::logmesg(lmp, "Pair hard/overlap: pairs from the style's own neighbor list, made at each "
+                   "neighbor build{}\n", list_choice == LIST_CONTACTS ? " (neighbors contacts: "
+                   "chains, separate or a fix reads the list)" : "");
+  else
+    utils::logmesg(lmp, "Pair hard/overlap: pairs from LAMMPS's neighbor list{}\n",
+                   list_choice == LIST_LAMMPS ? "" : " (exclusions, an include group, molecules or "
+                   "pair_style hybrid)");
+}
+
+// The pairs the step's collisions come from: those within reach of contact at this step's
+// positions (neighbors contacts), else the neighbor list with its skin
+wetagg::NeighborPairs PairHardOverlap::step_pairs()
+{
+  if (!contact_pairs_only) return neighbors();
+  // (every pair within the contact distance plus the reach, the same in the same order as
+  // the list with a skin yields them: each particle's neighbors come in ascending index)
+  contact_pairs.build(atom->x, atom->radius, atom->nlocal, atom->nlocal + atom->nghost, contact_reach);
+  return wetagg::NeighborPairs{contact_pairs.owned(), contact_pairs.ilist(), contact_pairs.numneigh(),
+                               contact_pairs.firstneigh()};
+}
+
+void PairHardOverlap::want_neighbors()
+{
+  contact_pairs_only = false;
 }
 
 wetagg::NeighborPairs PairHardOverlap::neighbors()
@@ -344,7 +396,7 @@ void PairHardOverlap::compute(int eflag, int vflag)
   faults.begin_step();
   faults.check_atoms("hard/overlap");
 
-  const wetagg::NeighborPairs pairs = neighbors();
+  const wetagg::NeighborPairs pairs = step_pairs();
   const int inum = pairs.inum;
   const int *ilist = pairs.ilist;
   const int *numneigh = pairs.numneigh;

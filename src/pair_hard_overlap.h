@@ -38,6 +38,7 @@ class PairHardOverlap : public Pair {
   void coeff(int, char **) override;
   void init_style() override;
   double init_one(int, int) override;
+  void setup() override;
   void write_restart(FILE *) override;
   void read_restart(FILE *) override;
   void write_data(FILE *) override;
@@ -52,8 +53,11 @@ class PairHardOverlap : public Pair {
   // The neighbor pairs (half, radius-sized cutoffs, newton off) as of LAMMPS's last
   // neighbor build: the style's own list (core/size_neighbors.h), made again after each
   // build, or LAMMPS's where the style cannot make its own (see init_style).
+  // A fix that reads them calls want_neighbors() in its init(), so that the list is made at
+  // each of LAMMPS's builds (the pair style alone may look only within contact each step).
   wetagg::NeighborPairs neighbors();
   bool makes_own_list() const { return own_list; }
+  void want_neighbors();
 
  protected:
   double **restitution;             // e[I][J]
@@ -82,8 +86,13 @@ class PairHardOverlap : public Pair {
   double max_overlap;               // overlap (of the contact distance) that warns (0: never)
   FaultWatch faults;                // non-finite or lost atoms, deep overlaps, unconverged steps
   wetagg::ContactSolver solver;
-  enum { LIST_OWN, LIST_LAMMPS } list_choice;    // keyword 'neighbors'
+  enum { LIST_CONTACTS, LIST_OWN, LIST_LAMMPS } list_choice;    // keyword 'neighbors'
   bool own_list = false;                         // this run uses the style's own list
+  bool contact_pairs_only = false;               // the step's pairs come from contact_pairs
+  double contact_reach = 0.0;                    // the skin of contact_pairs (reach)
+  wetagg::SizeNeighborList contact_pairs;        // pairs within reach of contact, each step
+  int logged_source = -1;                        // where pairs came from, as last logged
+  wetagg::NeighborPairs step_pairs();
   wetagg::SizeNeighborList own_pairs;
   bigint own_pairs_build = -1;                   // neighbor->ncalls it was made after
   std::vector<double> dv;           // velocity increments in a step, 3 per owned+ghost atom

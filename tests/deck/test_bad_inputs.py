@@ -236,9 +236,9 @@ case("pair_style warm neither yes nor no", pair("pair_style hard/overlap warm 1\
      "warm '1' is not 'yes' or 'no'")
 case("pair_style warm without a value", pair("pair_style hard/overlap warm"),
      "keyword 'warm' needs a value")
-case("pair_style neighbors neither own nor lammps",
+case("pair_style neighbors neither contacts, own nor lammps",
      pair("pair_style hard/overlap neighbors bin\npair_coeff * * 0.5"),
-     "hard/overlap neighbors 'bin' is not 'own' or 'lammps'")
+     "hard/overlap neighbors 'bin' is not 'contacts', 'own' or 'lammps'")
 case("pair_style neighbors without a value", pair("pair_style hard/overlap neighbors"),
      "keyword 'neighbors' needs a value")
 case("pair_coeff with too few arguments", pair("pair_style hard/overlap\npair_coeff 1 1"), "expects 'I J e'")
