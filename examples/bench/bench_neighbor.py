@@ -2,8 +2,9 @@
 """Benchmark (a report, not a test): neighbor lists in shear. The paper's granular phase
 alone (10,000 disks at nu = 0.65, e = 0.5, 100 strain units; examples/hopkins-louge) with
 LAMMPS's own rebuild check (which rebuilds every step in a sheared box) and with fix
-neighbor/shear at three skins, the list built by LAMMPS or by pair_style hard/overlap itself
-(neighbors lammps / own), interleaved in one invocation, one core; medians of the repeats'
+neighbor/shear at two skins, the pairs from LAMMPS's list, from pair_style hard/overlap's own
+list or found by the style each step within contact (neighbors lammps / own / contacts),
+interleaved in one invocation, one core; medians of the repeats'
 wall times (start-up included), neighbor builds, the time LAMMPS books under Neigh (its own
 list builds; the style's own list is built within Pair), and the speed-up against LAMMPS's
 check and list.
@@ -24,9 +25,10 @@ from bench import LMP, PLUGIN, SOURCE, median_and_all, report_table, run  # noqa
 
 CASES = [("LAMMPS's check (every step), skin 0.3 d, LAMMPS's list", "every", 0.3, "lammps"),
          ("LAMMPS's check (every step), skin 0.3 d, own list", "every", 0.3, "own"),
-         ("fix neighbor/shear, skin 0.3 d, own list", "shear", 0.3, "own"),
+         ("LAMMPS's check (every step), skin 0.3 d, contacts each step", "every", 0.3, "contacts"),
          ("fix neighbor/shear, skin 0.5 d, own list", "shear", 0.5, "own"),
-         ("fix neighbor/shear, skin 1.0 d, own list", "shear", 1.0, "own")]
+         ("fix neighbor/shear, skin 0.5 d, contacts each step", "shear", 0.5, "contacts"),
+         ("fix neighbor/shear, skin 1.0 d, contacts each step", "shear", 1.0, "contacts")]
 
 
 def deck(strain, rebuild, skin, neighbors):
