@@ -455,8 +455,8 @@ void ContactSolver::apgd_begin(const double *const *v, const double *dvx, double
                                const double *inv_mass, bool all_rows)
 {
   ximp_.resize(coupled_.size());
-  yimp_.resize(coupled_.size());
-  step_.resize(coupled_.size());
+  step_.assign(coupled_.size(), 0.0);
+  beta_ = 0.0;
   hot_.resize(coupled_.size());
   touched_.clear();
   if (seen_.size() < static_cast<std::size_t>(nall)) seen_.resize(nall, 0);
@@ -476,7 +476,6 @@ void ContactSolver::apgd_begin(const double *const *v, const double *dvx, double
     h.inv_i = inv_mass[c.i];
     h.inv_j = inv_mass[c.j];
     ximp_[q] = c.impulse;
-    yimp_[q] = c.impulse;
     for (const int p : {c.i, c.j})
       if (!seen_[p]) {
         seen_[p] = 1;
@@ -524,7 +523,8 @@ double ContactSolver::gradient_step(double *dvx, const double *dvy, int nowned)
   for (std::size_t q = 0; q < hot_.size(); ++q) {
     const Hot &h = hot_[q];
     const double grad = h.base + increment_normal<D>(h, dvy);
-    const double next = std::max(0.0, yimp_[q] - h.wmu * grad);
+    const double extrapolated = ximp_[q] + beta_ * step_[q];
+    const double next = std::max(0.0, extrapolated - h.wmu * grad);
     const double step = next - ximp_[q];
     const double share = (h.i < nowned && h.j < nowned) ? 1.0 : 0.5;
     restart += share * grad * step;
@@ -556,8 +556,8 @@ void ContactSolver::advance(double restart_sum, const double *dvx, double *dvy, 
     beta = theta_ * (1.0 - theta_) / (t2 + next);
     theta_ = next;
   }
-  // y = x_new + beta (x_new - x_old)
-  for (std::size_t q = 0; q < hot_.size(); ++q) yimp_[q] = ximp_[q] + beta * step_[q];
+  // y = x_new + beta (x_new - x_old), formed by the next gradient step as it reads them
+  beta_ = beta;
   // so dvy = dvx_new + beta (dvx_new - dvx_old) per particle: one pass over the touched
   // particles instead of a second spread over the pairs (before_ holds the owned rows of
   // dvx as the last iteration, or apgd_begin, left them)

@@ -237,8 +237,10 @@ class ContactSolver {
   std::size_t next_phase_ = 0;
   std::vector<int> coupled_;        // pairs sharing a particle with another pair
   std::vector<double> change_;      // impulse changes of one sweep
-  std::vector<double> ximp_, yimp_, step_;  // impulses of the coupled pairs while the APGD iterations
-                                           // run, their extrapolation and last projected step
+  // impulses of the coupled pairs while the APGD iterations run and their last projected
+  // step; the extrapolated impulses are ximp_ + beta_ step_, formed where they are read
+  std::vector<double> ximp_, step_;
+  double beta_ = 0.0;
   // One slot per pair of the step (made by add and add_candidate), as activate() reads it:
   // the entry that speaks for the pair (its newest in contacts_, not 'later'; or its record
   // in candidates_ while it is 'waiting', not collided yet) and the pair's place in the
