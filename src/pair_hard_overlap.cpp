@@ -753,22 +753,33 @@ bool PairHardOverlap::solve_contacts(int nlocal, int nall, double accept, bool p
   MPI_Allreduce(&local, &worst, 1, MPI_DOUBLE, MPI_MAX, world);
   if (worst <= accept) return true;
   dvy.resize(dv.size());
-  solver.apgd_begin(v, dv.data(), dvy.data(), nall, inv_mass.data(), ghosts);
-  while (sweeps_done < max_sweeps) {
-    const double part = solver.apgd_gradient_step(dv.data(), dvy.data(), nlocal);
+  // (the iterations work on the solver's copies of their particles' rows: those go to dv
+  // and dvy before an exchange sends them, and the ghosts' rows come back after it)
+  auto exchange_iterates = [&](decltype(comm_mode) mode) {
+    if (!ghosts) return;
+    solver.apgd_publish();
+    exchange(mode);
+    solver.apgd_collect();
+  };
+  solver.apgd_begin(v, dv.data(), dvy.data(), nlocal, nall, inv_mass.data(), ghosts);
+  bool met = false;
+  while (sweeps_done < max_sweeps && !met) {
+    const double part = solver.apgd_gradient_step();
     double restart = 0.0;
     MPI_Allreduce(&part, &restart, 1, MPI_DOUBLE, MPI_SUM, world);
-    solver.apgd_advance(restart, dv.data(), dvy.data(), nlocal);
+    solver.apgd_advance(restart);
     ++sweeps_done;
     if (sweeps_done % 4 == 0 || sweeps_done >= max_sweeps) {
-      exchange_ghosts(COMM_INCREMENTS);
+      exchange_iterates(COMM_INCREMENTS);
       local = solver.residual(v, dv.data());
       MPI_Allreduce(&local, &worst, 1, MPI_DOUBLE, MPI_MAX, world);
-      if (worst <= accept) return true;
+      met = worst <= accept;
+      if (met) break;
     }
-    exchange_ghosts(COMM_EXTRAPOLATED);
+    exchange_iterates(COMM_EXTRAPOLATED);
   }
-  return false;
+  solver.apgd_end();    // (dv as the iterations left it)
+  return met;
 }
 
 // One rank: which owned atom each ghost is an image of, from one forward communication

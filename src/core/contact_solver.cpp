@@ -355,9 +355,9 @@ inline double ContactSolver::normal_velocity(const Contact &c, const double *con
 }
 
 template <int D>
-inline double ContactSolver::increment_normal(const Hot &h, const double *dv)
+inline double ContactSolver::increment_normal(const Hot &h, const double *rows)
 {
-  const double *di = dv + 3 * h.i, *dj = dv + 3 * h.j;
+  const double *di = rows + h.ri, *dj = rows + h.rj;
   double g = (di[0] - dj[0]) * h.n[0] + (di[1] - dj[1]) * h.n[1];
   if (D == 3) g += (di[2] - dj[2]) * h.n[2];
   return g;
@@ -431,7 +431,7 @@ int ContactSolver::worst_contact(const double *const *v, const double *dv, doubl
     for (std::size_t q = 0; q < hot_.size(); ++q) {
       const Hot &h = hot_[q];
       // g - target from the phase's constant part and the increments (so target 0 here)
-      const double off = h.base + (planar_ ? increment_normal<2>(h, dv) : increment_normal<3>(h, dv));
+      const double off = h.base + (planar_ ? increment_normal<2>(h, rows_x_.data()) : increment_normal<3>(h, rows_x_.data()));
       const double miss = ContactSolver::violation(ximp_[q], 0.0, off);
       if (miss > violation) {
         violation = miss;
@@ -451,22 +451,33 @@ int ContactSolver::worst_contact(const double *const *v, const double *dv, doubl
   return worst;
 }
 
-void ContactSolver::apgd_begin(const double *const *v, const double *dvx, double *dvy, int nall,
+void ContactSolver::apgd_begin(const double *const *v, double *dvx, double *dvy, int nowned, int nall,
                                const double *inv_mass, bool all_rows)
 {
   ximp_.resize(coupled_.size());
   step_.assign(coupled_.size(), 0.0);
   beta_ = 0.0;
   hot_.resize(coupled_.size());
+  // the pairs' particles, each once, owned ones first: the iterations read and write
+  // compact copies of their rows (a few kilobytes for an agglomerate, where the rows of all
+  // particles are hundreds), and apgd_advance runs over the owned ones without a test
   touched_.clear();
-  if (seen_.size() < static_cast<std::size_t>(nall)) seen_.resize(nall, 0);
-  // what the iterations read of each coupled pair, contiguous and in their order, and
-  // the pairs' particles, each once (apgd_advance updates their extrapolated increments)
+  if (row_of_.size() < static_cast<std::size_t>(nall)) row_of_.resize(nall, -1);
+  for (const bool owned : {true, false})
+    for (const int k : coupled_)
+      for (const int p : {contacts_[k].i, contacts_[k].j})
+        if (row_of_[p] < 0 && (p < nowned) == owned) {
+          row_of_[p] = static_cast<int>(touched_.size());
+          touched_.push_back(p);
+        }
+  for (owned_touched_ = 0; owned_touched_ < touched_.size() && touched_[owned_touched_] < nowned;)
+    ++owned_touched_;
+  // what the iterations read of each coupled pair, contiguous and in their order
   for (std::size_t q = 0; q < coupled_.size(); ++q) {
     const Contact &c = contacts_[coupled_[q]];
     Hot &h = hot_[q];
-    h.i = c.i;
-    h.j = c.j;
+    h.ri = 3 * row_of_[c.i];
+    h.rj = 3 * row_of_[c.j];
     for (int d = 0; d < 3; ++d) h.n[d] = c.n[d];
     h.wmu = c.weight * c.mu;
     // the velocities at the start of the step do not change while the phase iterates: their
@@ -476,76 +487,107 @@ void ContactSolver::apgd_begin(const double *const *v, const double *dvx, double
     h.inv_i = inv_mass[c.i];
     h.inv_j = inv_mass[c.j];
     ximp_[q] = c.impulse;
-    for (const int p : {c.i, c.j})
-      if (!seen_[p]) {
-        seen_[p] = 1;
-        touched_.push_back(p);
-      }
   }
-  before_.resize(3 * touched_.size());
+  rows_x_.resize(3 * touched_.size());
   for (std::size_t t = 0; t < touched_.size(); ++t) {
     const int p = touched_[t];
-    seen_[p] = 0;
-    for (int d = 0; d < 3; ++d) before_[3 * t + d] = dvx[3 * p + d];
+    row_of_[p] = -1;
+    for (int d = 0; d < 3; ++d) rows_x_[3 * t + d] = dvx[3 * p + d];
   }
+  // (dvy starts as dvx)
+  rows_y_ = rows_x_;
+  before_ = rows_x_;
   // a ghost's row comes from its owner, which may hold the ghost's pair outside its own
   // coupled set (an isolated pair there): every row must then start current, else the
-  // touched particles' rows are the ones the iterations read
+  // touched particles' rows are the ones an exchange reads
   if (all_rows)
     std::copy(dvx, dvx + 3 * static_cast<std::size_t>(nall), dvy);
   else
     for (const int p : touched_) std::copy(dvx + 3 * p, dvx + 3 * p + 3, dvy + 3 * p);
+  full_dvx_ = dvx;
+  full_dvy_ = dvy;
   theta_ = 1.0;
   hot_current_ = true;
+}
+
+void ContactSolver::apgd_publish()
+{
+  for (std::size_t t = 0; t < owned_touched_; ++t) {
+    const int p = touched_[t];
+    for (int d = 0; d < 3; ++d) {
+      full_dvx_[3 * p + d] = rows_x_[3 * t + d];
+      full_dvy_[3 * p + d] = rows_y_[3 * t + d];
+    }
+  }
+}
+
+void ContactSolver::apgd_collect()
+{
+  for (std::size_t t = owned_touched_; t < touched_.size(); ++t) {
+    const int p = touched_[t];
+    for (int d = 0; d < 3; ++d) {
+      rows_x_[3 * t + d] = full_dvx_[3 * p + d];
+      rows_y_[3 * t + d] = full_dvy_[3 * p + d];
+    }
+  }
 }
 
 void ContactSolver::apgd_end()
 {
   if (!hot_current_) return;
+  apgd_publish();
   for (std::size_t q = 0; q < hot_.size(); ++q) contacts_[coupled_[q]].impulse = ximp_[q];
   hot_current_ = false;
 }
 
-double ContactSolver::apgd_gradient_step(double *dvx, const double *dvy, int nowned)
+double ContactSolver::apgd_gradient_step()
 {
-  return planar_ ? gradient_step<2>(dvx, dvy, nowned) : gradient_step<3>(dvx, dvy, nowned);
+  return planar_ ? gradient_step<2>() : gradient_step<3>();
 }
 
 template <int D>
-double ContactSolver::gradient_step(double *dvx, const double *dvy, int nowned)
+double ContactSolver::gradient_step()
 {
   // projected, diagonally preconditioned gradient step from the extrapolated impulses,
-  // applied at once to the increments of the impulses (dvx: the step does not depend on
-  // the restart test, only the extrapolation does); the return value (restart test
+  // applied at once to the increments of the impulses (rows_x_: the step does not depend
+  // on the restart test, only the extrapolation does); the return value (restart test
   // grad . (x_new - x_old)) counts a pair seen twice (with a non-owned copy) half each
   // time, so its sum over ranks is the same everywhere
   double restart = 0.0;
+  const int owned_rows = static_cast<int>(3 * owned_touched_);
+  double *rows_x = rows_x_.data();
+  const double *rows_y = rows_y_.data();
   for (std::size_t q = 0; q < hot_.size(); ++q) {
     const Hot &h = hot_[q];
-    const double grad = h.base + increment_normal<D>(h, dvy);
+    const double grad = h.base + increment_normal<D>(h, rows_y);
     const double extrapolated = ximp_[q] + beta_ * step_[q];
     const double next = std::max(0.0, extrapolated - h.wmu * grad);
     const double step = next - ximp_[q];
-    const double share = (h.i < nowned && h.j < nowned) ? 1.0 : 0.5;
+    const double share = (h.ri < owned_rows && h.rj < owned_rows) ? 1.0 : 0.5;
     restart += share * grad * step;
     ximp_[q] = next;
     step_[q] = step;    // kept for the extrapolation (advance)
     if (step == 0.0) continue;
-    spread<D>(dvx, h.i, h.j, h.n, step * h.inv_i, step * h.inv_j, nowned);
+    // the impulse's change on the owned rows: +step n / m_i on i, -step n / m_j on j
+    const double pi = step * h.inv_i, pj = step * h.inv_j;
+    if (h.ri < owned_rows)
+      for (int d = 0; d < D; ++d) rows_x[h.ri + d] += pi * h.n[d];
+    if (h.rj < owned_rows)
+      for (int d = 0; d < D; ++d) rows_x[h.rj + d] -= pj * h.n[d];
   }
   return restart;
 }
 
-void ContactSolver::apgd_advance(double restart_sum, const double *dvx, double *dvy, int nowned)
+void ContactSolver::apgd_advance(double restart_sum)
 {
   if (planar_)
-    advance<2>(restart_sum, dvx, dvy, nowned);
+    advance<2>(restart_sum);
   else
-    advance<3>(restart_sum, dvx, dvy, nowned);
+    advance<3>(restart_sum);
 }
 
 template <int D>
-void ContactSolver::advance(double restart_sum, const double *dvx, double *dvy, int nowned)
+void ContactSolver::advance(double restart_sum)
 {
   double beta = 0.0;
   if (restart_sum > 0.0) {
@@ -556,20 +598,17 @@ void ContactSolver::advance(double restart_sum, const double *dvx, double *dvy, 
     beta = theta_ * (1.0 - theta_) / (t2 + next);
     theta_ = next;
   }
-  // y = x_new + beta (x_new - x_old), formed by the next gradient step as it reads them
+  // y = x_new + beta (x_new - x_old): for the impulses, formed by the next gradient step as
+  // it reads them; for the owned rows, one pass over them instead of a second spread over
+  // the pairs (before_ holds the rows as the last iteration, or apgd_begin, left them; the
+  // ghosts' rows come from their owners)
   beta_ = beta;
-  // so dvy = dvx_new + beta (dvx_new - dvx_old) per particle: one pass over the touched
-  // particles instead of a second spread over the pairs (before_ holds the owned rows of
-  // dvx as the last iteration, or apgd_begin, left them)
-  for (std::size_t t = 0; t < touched_.size(); ++t) {
-    const int p = touched_[t];
-    if (p >= nowned) continue;
+  for (std::size_t t = 0; t < owned_touched_; ++t)
     for (int d = 0; d < D; ++d) {
-      const double now = dvx[3 * p + d];
-      dvy[3 * p + d] = beta == 0.0 ? now : now + beta * (now - before_[3 * t + d]);
+      const double now = rows_x_[3 * t + d];
+      rows_y_[3 * t + d] = beta == 0.0 ? now : now + beta * (now - before_[3 * t + d]);
       before_[3 * t + d] = now;
     }
-  }
 }
 
 void ContactSolver::displacements(double *dx, const double *inv_mass, int nowned)

@@ -175,22 +175,29 @@ class ContactSolver {
   // which converges in far fewer passes than Jacobi sweeps when clusters are large (a
   // dense agglomerate, a dense granular flow). Start after the first sweep; each
   // iteration is gradient_step (local: the projected step, applied to the impulses and
-  // dvx; its return value summed over ranks), then advance with that global sum (the
-  // extrapolation, dvy). dvx: increments of the current impulses, dvy: of the
-  // extrapolated ones (both 3 per particle; dvy must be current, ghosts included, on the
-  // coupled pairs' particles before gradient_step, dvx only for residual()). apgd_begin
-  // sets dvy from dvx on those particles, and on all nall rows with all_rows, which is
-  // needed wherever the iterations exchange ghosts' rows: an owner may not couple a pair
-  // that another rank or image does, so its row must start current too. v: the velocities
-  // at the start of the step, as for sweep; apgd_begin reads them once (they do not change
-  // while a phase iterates).
-  void apgd_begin(const double *const *v, const double *dvx, double *dvy, int nall,
+  // the increments dvx; its return value summed over ranks), then advance with that global
+  // sum (the extrapolation, dvy). dvx: increments of the current impulses, dvy: of the
+  // extrapolated ones (both 3 per particle, the caller's arrays). The iterations work on
+  // compact copies of the rows of the coupled pairs' particles: apgd_publish() writes the
+  // owned ones back to dvx and dvy (before the caller sends ghosts' rows from them), and
+  // apgd_collect() reads the ghosts' rows from them (after the caller has received those);
+  // the ghosts' rows of dvy must be current before each gradient_step, those of dvx for
+  // residual(), which reads the copies while the iterations run. apgd_begin sets dvy from
+  // dvx on those particles, and on all nall rows with all_rows, which is needed wherever
+  // the iterations exchange ghosts' rows: an owner may not couple a pair that another rank
+  // or image does, so its row must start current too. v: the velocities at the start of
+  // the step, as for sweep; apgd_begin reads them once (they do not change while a phase
+  // iterates). Particles below nowned are owned.
+  void apgd_begin(const double *const *v, double *dvx, double *dvy, int nowned, int nall,
                   const double *inv_mass, bool all_rows = true);
-  double apgd_gradient_step(double *dvx, const double *dvy, int nowned);
-  void apgd_advance(double restart_sum, const double *dvx, double *dvy, int nowned);
-  // Ends the iterations: the impulses, kept in their contiguous copy while they run, go
-  // back to contacts(). Call it before reading contacts() after apgd_begin (set_weights,
-  // activate and displacements call it themselves; a second call does nothing).
+  double apgd_gradient_step();
+  void apgd_advance(double restart_sum);
+  void apgd_publish();
+  void apgd_collect();
+  // Ends the iterations: the owned rows go back to dvx and dvy (apgd_publish), and the
+  // impulses, kept in their contiguous copy while they run, to contacts(). Call it before
+  // reading contacts(), dvx or dvy after apgd_begin (set_weights, activate and
+  // displacements call it themselves; a second call does nothing).
   void apgd_end();
 
   // Warm start of a phase. A pair that collides again in a later phase of the step tends to
@@ -277,23 +284,26 @@ class ContactSolver {
   std::vector<unsigned long long> key_bits_, candidate_bits_;
   std::vector<int> spare_;          // activate(): the entries it makes
   std::vector<int> joined_slots_;   // activate(): their slots
-  std::vector<int> touched_;        // particles of the coupled pairs, each once (APGD)
-  std::vector<char> seen_;          // apgd_begin(): marks while collecting touched_ (all 0 between)
+  std::vector<int> touched_;        // particles of the coupled pairs, each once, owned ones first (APGD)
+  std::size_t owned_touched_ = 0;   // how many of them are owned
+  std::vector<int> row_of_;         // apgd_begin(): a particle's place in touched_ (-1 between)
+  std::vector<double> rows_x_, rows_y_;    // their rows of dvx and dvy (3 each) while the iterations run
+  double *full_dvx_ = nullptr, *full_dvy_ = nullptr;    // the caller's arrays (apgd_begin)
   std::vector<char> held_;          // owned particles with a persistent impulse (displacements)
   struct Hot {                      // a coupled pair as the APGD iterations read it
-    int i, j;
+    int ri, rj;                     // where its particles' rows begin in rows_x_ and rows_y_
     double n[3], wmu;
     double base;                    // normal relative velocity at the step's start, less the target
     double inv_i, inv_j;
   };
   std::vector<Hot> hot_;
-  std::vector<double> before_;      // advance(): increments of the touched particles before it (3 each)
+  std::vector<double> before_;      // advance(): rows_x_ of the owned touched particles before it
   template <int D>
-  static double increment_normal(const Hot &h, const double *dv);
+  static double increment_normal(const Hot &h, const double *rows);
   // the iterations over D components: 2 where every normal has n[2] == 0 (planar_: 2D),
   // which skips terms that are exact zeros (the same arithmetic, bit for bit)
-  template <int D> double gradient_step(double *dvx, const double *dvy, int nowned);
-  template <int D> void advance(double restart_sum, const double *dvx, double *dvy, int nowned);
+  template <int D> double gradient_step();
+  template <int D> void advance(double restart_sum);
   bool planar_ = true;              // every entry and candidate since clear() lies in xy
   std::vector<double> warm_u_;      // warm_start(): M^-1 J^T h
   // set_skip_unmoved: the particles marked as moved since activate() last looked (moved_

@@ -84,14 +84,15 @@ Result resolve(const State &s, double tol, bool warm, bool skip_unmoved = false)
     solver.sweep(vp.data(), dv.data(), inv.data(), n);
     ++out.iterations;
     if (multi && solver.residual(vp.data(), dv.data()) > accept) {
-      solver.apgd_begin(vp.data(), dv.data(), dvy.data(), n, inv.data());
+      solver.apgd_begin(vp.data(), dv.data(), dvy.data(), n, n, inv.data());
       bool met = false;
       while (!met && out.iterations < budget) {
-        const double restart = solver.apgd_gradient_step(dv.data(), dvy.data(), n);
-        solver.apgd_advance(restart, dv.data(), dvy.data(), n);
+        const double restart = solver.apgd_gradient_step();
+        solver.apgd_advance(restart);
         ++out.iterations;
         if (out.iterations % 4 == 0) met = solver.residual(vp.data(), dv.data()) <= accept;
       }
+      solver.apgd_end();
       out.converged = out.converged && met;
     }
     ++out.phases;
