@@ -761,7 +761,11 @@ bool PairHardOverlap::solve_contacts(int nlocal, int nall, double accept, bool p
     exchange(mode);
     solver.apgd_collect();
   };
-  solver.apgd_begin(v, dv.data(), dvy.data(), nlocal, nall, inv_mass.data(), ghosts);
+  // (an exchange reads only the owned rows that ghosts copy, marked in 'shared': on one
+  // rank from the start of the step, on several by the step's first exchange of
+  // increments, and with ghosts set the exchange above was one)
+  solver.apgd_begin(v, dv.data(), dvy.data(), nlocal, nall, inv_mass.data(), ghosts,
+                    ghosts ? shared.data() : nullptr);
   bool met = false;
   while (sweeps_done < max_sweeps && !met) {
     const double part = solver.apgd_gradient_step();

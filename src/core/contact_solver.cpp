@@ -452,7 +452,7 @@ int ContactSolver::worst_contact(const double *const *v, const double *dv, doubl
 }
 
 void ContactSolver::apgd_begin(const double *const *v, double *dvx, double *dvy, int nowned, int nall,
-                               const double *inv_mass, bool all_rows)
+                               const double *inv_mass, bool all_rows, const char *shared)
 {
   ximp_.resize(coupled_.size());
   step_.assign(coupled_.size(), 0.0);
@@ -472,6 +472,10 @@ void ContactSolver::apgd_begin(const double *const *v, double *dvx, double *dvy,
         }
   for (owned_touched_ = 0; owned_touched_ < touched_.size() && touched_[owned_touched_] < nowned;)
     ++owned_touched_;
+  // the owned rows an exchange may read: all, or those of the particles ghosts copy
+  published_.clear();
+  for (std::size_t t = 0; t < owned_touched_; ++t)
+    if (!shared || shared[touched_[t]]) published_.push_back(static_cast<int>(t));
   // what the iterations read of each coupled pair, contiguous and in their order
   for (std::size_t q = 0; q < coupled_.size(); ++q) {
     const Contact &c = contacts_[coupled_[q]];
@@ -510,15 +514,18 @@ void ContactSolver::apgd_begin(const double *const *v, double *dvx, double *dvy,
   hot_current_ = true;
 }
 
+void ContactSolver::publish_row(std::size_t t)
+{
+  const int p = touched_[t];
+  for (int d = 0; d < 3; ++d) {
+    full_dvx_[3 * p + d] = rows_x_[3 * t + d];
+    full_dvy_[3 * p + d] = rows_y_[3 * t + d];
+  }
+}
+
 void ContactSolver::apgd_publish()
 {
-  for (std::size_t t = 0; t < owned_touched_; ++t) {
-    const int p = touched_[t];
-    for (int d = 0; d < 3; ++d) {
-      full_dvx_[3 * p + d] = rows_x_[3 * t + d];
-      full_dvy_[3 * p + d] = rows_y_[3 * t + d];
-    }
-  }
+  for (const int t : published_) publish_row(t);
 }
 
 void ContactSolver::apgd_collect()
@@ -535,7 +542,7 @@ void ContactSolver::apgd_collect()
 void ContactSolver::apgd_end()
 {
   if (!hot_current_) return;
-  apgd_publish();
+  for (std::size_t t = 0; t < owned_touched_; ++t) publish_row(t);
   for (std::size_t q = 0; q < hot_.size(); ++q) contacts_[coupled_[q]].impulse = ximp_[q];
   hot_current_ = false;
 }

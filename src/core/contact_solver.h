@@ -179,7 +179,8 @@ class ContactSolver {
   // sum (the extrapolation, dvy). dvx: increments of the current impulses, dvy: of the
   // extrapolated ones (both 3 per particle, the caller's arrays). The iterations work on
   // compact copies of the rows of the coupled pairs' particles: apgd_publish() writes the
-  // owned ones back to dvx and dvy (before the caller sends ghosts' rows from them), and
+  // owned ones back to dvx and dvy (before the caller sends ghosts' rows from them; with
+  // 'shared', only those of the particles marked there, the ones that ghosts copy), and
   // apgd_collect() reads the ghosts' rows from them (after the caller has received those);
   // the ghosts' rows of dvy must be current before each gradient_step, those of dvx for
   // residual(), which reads the copies while the iterations run. apgd_begin sets dvy from
@@ -189,12 +190,12 @@ class ContactSolver {
   // the step, as for sweep; apgd_begin reads them once (they do not change while a phase
   // iterates). Particles below nowned are owned.
   void apgd_begin(const double *const *v, double *dvx, double *dvy, int nowned, int nall,
-                  const double *inv_mass, bool all_rows = true);
+                  const double *inv_mass, bool all_rows = true, const char *shared = nullptr);
   double apgd_gradient_step();
   void apgd_advance(double restart_sum);
   void apgd_publish();
   void apgd_collect();
-  // Ends the iterations: the owned rows go back to dvx and dvy (apgd_publish), and the
+  // Ends the iterations: all owned rows go back to dvx and dvy, and the
   // impulses, kept in their contiguous copy while they run, to contacts(). Call it before
   // reading contacts(), dvx or dvy after apgd_begin (set_weights, activate and
   // displacements call it themselves; a second call does nothing).
@@ -286,6 +287,8 @@ class ContactSolver {
   std::vector<int> joined_slots_;   // activate(): their slots
   std::vector<int> touched_;        // particles of the coupled pairs, each once, owned ones first (APGD)
   std::size_t owned_touched_ = 0;   // how many of them are owned
+  std::vector<int> published_;      // the owned ones apgd_publish() writes back
+  void publish_row(std::size_t t);
   std::vector<int> row_of_;         // apgd_begin(): a particle's place in touched_ (-1 between)
   std::vector<double> rows_x_, rows_y_;    // their rows of dvx and dvy (3 each) while the iterations run
   double *full_dvx_ = nullptr, *full_dvy_ = nullptr;    // the caller's arrays (apgd_begin)
