@@ -7,6 +7,7 @@
 #ifndef WETAGG_NEIGHBOR_PAIRS_H
 #define WETAGG_NEIGHBOR_PAIRS_H
 
+#include "core/size_neighbors.h"
 #include "neigh_list.h"
 
 namespace wetagg {
@@ -19,6 +20,10 @@ struct NeighborPairs {
   static NeighborPairs of(const LAMMPS_NS::NeighList *list)
   {
     return NeighborPairs{list->inum, list->ilist, list->numneigh, list->firstneigh};
+  }
+  static NeighborPairs of(SizeNeighborList &list)
+  {
+    return NeighborPairs{list.owned(), list.ilist(), list.numneigh(), list.firstneigh()};
   }
 };
 

@@ -339,8 +339,7 @@ wetagg::NeighborPairs PairHardOverlap::step_pairs()
   // (every pair within the contact distance plus the reach, the same in the same order as
   // the list with a skin yields them: each particle's neighbors come in ascending index)
   contact_pairs.build(atom->x, atom->radius, atom->nlocal, atom->nlocal + atom->nghost, contact_reach);
-  return wetagg::NeighborPairs{contact_pairs.owned(), contact_pairs.ilist(), contact_pairs.numneigh(),
-                               contact_pairs.firstneigh()};
+  return wetagg::NeighborPairs::of(contact_pairs);
 }
 
 void PairHardOverlap::want_neighbors()
@@ -356,7 +355,7 @@ wetagg::NeighborPairs PairHardOverlap::neighbors()
     own_pairs.build(atom->x, atom->radius, atom->nlocal, atom->nlocal + atom->nghost, neighbor->skin);
     own_pairs_build = neighbor->ncalls;
   }
-  return wetagg::NeighborPairs{own_pairs.owned(), own_pairs.ilist(), own_pairs.numneigh(), own_pairs.firstneigh()};
+  return wetagg::NeighborPairs::of(own_pairs);
 }
 
 double PairHardOverlap::init_one(int i, int j)
@@ -745,22 +744,20 @@ bool PairHardOverlap::solve_contacts(int nlocal, int nall, double accept, bool p
   ++sweeps_done;
   if (!multi) return true;
 
+  // (while the iterations run they work on the solver's copies of their particles' rows:
+  // those go to dv and dvy before an exchange sends them, and the ghosts' rows come back
+  // after it; before and after the iterations both calls do nothing)
   auto exchange_ghosts = [&](decltype(comm_mode) mode) {
-    if (ghosts) exchange(mode);
+    if (!ghosts) return;
+    solver.apgd_publish();
+    exchange(mode);
+    solver.apgd_collect();
   };
   exchange_ghosts(COMM_INCREMENTS);
   double worst = 0.0, local = solver.residual(v, dv.data());
   MPI_Allreduce(&local, &worst, 1, MPI_DOUBLE, MPI_MAX, world);
   if (worst <= accept) return true;
   dvy.resize(dv.size());
-  // (the iterations work on the solver's copies of their particles' rows: those go to dv
-  // and dvy before an exchange sends them, and the ghosts' rows come back after it)
-  auto exchange_iterates = [&](decltype(comm_mode) mode) {
-    if (!ghosts) return;
-    solver.apgd_publish();
-    exchange(mode);
-    solver.apgd_collect();
-  };
   // (an exchange reads only the owned rows that ghosts copy, marked in 'shared': on one
   // rank from the start of the step, on several by the step's first exchange of
   // increments, and with ghosts set the exchange above was one)
@@ -774,13 +771,13 @@ bool PairHardOverlap::solve_contacts(int nlocal, int nall, double accept, bool p
     solver.apgd_advance(restart);
     ++sweeps_done;
     if (sweeps_done % 4 == 0 || sweeps_done >= max_sweeps) {
-      exchange_iterates(COMM_INCREMENTS);
+      exchange_ghosts(COMM_INCREMENTS);
       local = solver.residual(v, dv.data());
       MPI_Allreduce(&local, &worst, 1, MPI_DOUBLE, MPI_MAX, world);
       met = worst <= accept;
       if (met) break;
     }
-    exchange_iterates(COMM_EXTRAPOLATED);
+    exchange_ghosts(COMM_EXTRAPOLATED);
   }
   solver.apgd_end();    // (dv as the iterations left it)
   return met;

@@ -525,11 +525,13 @@ void ContactSolver::publish_row(std::size_t t)
 
 void ContactSolver::apgd_publish()
 {
+  if (!hot_current_) return;
   for (const int t : published_) publish_row(t);
 }
 
 void ContactSolver::apgd_collect()
 {
+  if (!hot_current_) return;
   for (std::size_t t = owned_touched_; t < touched_.size(); ++t) {
     const int p = touched_[t];
     for (int d = 0; d < 3; ++d) {

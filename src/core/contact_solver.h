@@ -181,7 +181,8 @@ class ContactSolver {
   // compact copies of the rows of the coupled pairs' particles: apgd_publish() writes the
   // owned ones back to dvx and dvy (before the caller sends ghosts' rows from them; with
   // 'shared', only those of the particles marked there, the ones that ghosts copy), and
-  // apgd_collect() reads the ghosts' rows from them (after the caller has received those);
+  // apgd_collect() reads the ghosts' rows from them (after the caller has received those;
+  // outside the iterations, between apgd_begin and apgd_end, both do nothing);
   // the ghosts' rows of dvy must be current before each gradient_step, those of dvx for
   // residual(), which reads the copies while the iterations run. apgd_begin sets dvy from
   // dvx on those particles, and on all nall rows with all_rows, which is needed wherever
