@@ -43,6 +43,7 @@ add_library(wetagg_core STATIC
   src/core/bridge_network.cpp
   src/core/affine_skin.cpp
   src/core/ghost_images.cpp
+  src/core/ghost_owners.cpp
   src/core/size_neighbors.cpp)
 target_include_directories(wetagg_core PUBLIC ${CMAKE_SOURCE_DIR}/src)
 target_link_libraries(wetagg_core PUBLIC Eigen3::Eigen)
@@ -51,7 +52,7 @@ target_compile_options(wetagg_core PRIVATE -Wall -Wextra)
 # the plugin: one loader registering every style
 set(WETAGG_STYLE_SOURCES src/pair_hard_overlap.cpp src/fix_hard_overlap_stats.cpp src/fix_flip_guard.cpp
   src/fix_binder_stokes.cpp src/fix_binder_bridges.cpp src/fix_recenter_shear.cpp src/compute_agglomerate.cpp src/compute_fragments.cpp src/wetagg_info.cpp
-  src/fix_neighbor_shear.cpp src/fault_watch.cpp src/binder_capture.cpp)
+  src/fix_neighbor_shear.cpp src/fault_watch.cpp src/binder_capture.cpp src/ghost_exchange.cpp)
 add_library(wetaggplugin MODULE
   src/wetaggplugin.cpp ${WETAGG_STYLE_SOURCES})
 target_compile_definitions(wetaggplugin PRIVATE WETAGG_VERSION="${PROJECT_VERSION}")

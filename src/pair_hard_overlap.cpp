@@ -15,7 +15,6 @@
 #include "binder_fixes.h"
 #include "comm.h"
 #include "core/binder_separation.h"
-#include "core/changed_rows.h"
 #include "core/hard_collision.h"
 #include "core/restitution_table.h"
 #include "domain.h"
@@ -44,9 +43,8 @@ PairHardOverlap::PairHardOverlap(LAMMPS *lmp) :
     sweeps_done(0), unconverged_steps(0), cascades(0), last_solve_step(-1), activation(1e-9), separation(0.0), reach(0.0),
     whole_network(true), max_overlap(0.5), faults(lmp), list_choice(LIST_CONTACTS)
 {
-  // the most per atom: coupling sums (increments: 3), and a count in front of each message
-  // (core/changed_rows.h)
-  comm_forward = wetagg::ContactSolver::COUPLING_SUMS + 1;
+  // the most per atom: a ghost's owner, rank and index (see pack_forward_comm)
+  comm_forward = 2;
   solver.set_warm_start(true);
   // (exact: the same phases to the bit, fewer pairs looked at between them)
   solver.set_skip_unmoved(true);
@@ -586,24 +584,23 @@ bool PairHardOverlap::solve_step(int nlocal, int nall, double &fastest)
   sweeps_done = 0;
   bool converged = true;
   // flags of the phase about to be solved, or'ed over ranks (ContactSolver::phase_flags);
-  // the first exchange after a phase finds the owned atoms that ghosts copy (shared)
+  // the first phase is followed by an exchange in any case
   const int first_flags = solver.phase_flags(nlocal) | wetagg::ContactSolver::PHASE_SHARED;
   int flags = 0;
   MPI_Allreduce(&first_flags, &flags, 1, MPI_INT, MPI_BOR, world);
   shared.assign(nlocal, 0);
-  finding_shared = true;
   direct_images = comm->nprocs == 1;
-  if (direct_images) find_images(nlocal, nall);
+  if (direct_images)
+    find_images(nlocal, nall);
+  else
+    find_owners(nlocal, nall);
   list_phase_atoms(nlocal);
   while (true) {
     converged = solve_contacts(nlocal, nall, accept, flags & wetagg::ContactSolver::PHASE_GHOSTS);
     // nothing collided, nothing was pushed; and a pair counts as pushed into approach only
     // beyond what the solver tolerance leaves
     if (sweeps_done >= max_sweeps || fastest <= 0.0) break;
-    if (flags & wetagg::ContactSolver::PHASE_SHARED) {
-      exchange(COMM_INCREMENTS);
-      finding_shared = false;
-    }
+    if (flags & wetagg::ContactSolver::PHASE_SHARED) exchange(COMM_INCREMENTS);
     int pushed = 0;
     if (whole_network) {
       const int pushed_local = solver.network_pushed(v, dv.data(), threshold) ? 1 : 0;
@@ -620,7 +617,7 @@ bool PairHardOverlap::solve_step(int nlocal, int nall, double &fastest)
     if (flags & wetagg::ContactSolver::PHASE_SHARED)
       list_phase_atoms(nlocal);
     else
-      phase_ghosts.clear(), phase_imaged.clear();
+      phase_ghosts.clear(), phase_imaged.clear(), phase_sent.clear();
     warm_start(nlocal, flags);
     ++cascades;
   }
@@ -710,7 +707,7 @@ void PairHardOverlap::warm_start(int nlocal, int flags)
   dvy.resize(dv.size());
   solver.warm_direction(inv_mass.data(), dvy.data(), nlocal);
   const bool ghosts = flags & wetagg::ContactSolver::PHASE_GHOSTS;
-  if (ghosts) exchange(COMM_EXTRAPOLATED);
+  if (ghosts) exchange(COMM_DIRECTION);
   double local[2] = {0.0, 0.0}, terms[2] = {0.0, 0.0};
   solver.warm_terms(atom->v, dv.data(), dvy.data(), nlocal, local);
   MPI_Allreduce(local, terms, 2, MPI_DOUBLE, MPI_SUM, world);
@@ -721,8 +718,8 @@ void PairHardOverlap::warm_start(int nlocal, int flags)
 // One solve: coupling sums (shared with ghosts) set the relaxation; a first Jacobi sweep
 // gives isolated pairs their exact outcome; coupled pairs are then solved by accelerated
 // projected gradient until every target is met to 'accept' (a velocity) or the step's
-// budget of sweeps is spent. Increments of the extrapolated impulses (dvy) go to the ghosts
-// every iteration, those of the impulses (dv) when the residual is checked.
+// budget of sweeps is spent. The increments of the impulses (dv) go to the ghosts every
+// iteration; the residual is checked every fourth.
 bool PairHardOverlap::solve_contacts(int nlocal, int nall, double accept, bool phase_ghosts)
 {
   double **v = atom->v;
@@ -745,39 +742,35 @@ bool PairHardOverlap::solve_contacts(int nlocal, int nall, double accept, bool p
   if (!multi) return true;
 
   // (while the iterations run they work on the solver's copies of their particles' rows:
-  // those go to dv and dvy before an exchange sends them, and the ghosts' rows come back
-  // after it; before and after the iterations both calls do nothing)
-  auto exchange_ghosts = [&](decltype(comm_mode) mode) {
+  // the owned ones go to dv before an exchange sends them, and the ghosts' come back after
+  // it; before and after the iterations both calls do nothing)
+  auto exchange_ghosts = [&]() {
     if (!ghosts) return;
     solver.apgd_publish();
-    exchange(mode);
+    exchange(COMM_INCREMENTS);
     solver.apgd_collect();
   };
-  exchange_ghosts(COMM_INCREMENTS);
+  exchange_ghosts();
   double worst = 0.0, local = solver.residual(v, dv.data());
   MPI_Allreduce(&local, &worst, 1, MPI_DOUBLE, MPI_MAX, world);
   if (worst <= accept) return true;
-  dvy.resize(dv.size());
-  // (an exchange reads only the owned rows that ghosts copy, marked in 'shared': on one
-  // rank from the start of the step, on several by the step's first exchange of
-  // increments, and with ghosts set the exchange above was one)
-  solver.apgd_begin(v, dv.data(), dvy.data(), nlocal, nall, inv_mass.data(), ghosts,
-                    ghosts ? shared.data() : nullptr);
+  // (an exchange reads only the owned rows that ghosts copy, marked in 'shared')
+  solver.apgd_begin(v, dv.data(), nlocal, nall, inv_mass.data(), ghosts ? shared.data() : nullptr);
   bool met = false;
   while (sweeps_done < max_sweeps && !met) {
     const double part = solver.apgd_gradient_step();
+    // the ghosts' new increments, for the extrapolation (each rank extrapolates its ghosts'
+    // rows as their owners do) and for the residual; one exchange per iteration
+    exchange_ghosts();
     double restart = 0.0;
     MPI_Allreduce(&part, &restart, 1, MPI_DOUBLE, MPI_SUM, world);
     solver.apgd_advance(restart);
     ++sweeps_done;
     if (sweeps_done % 4 == 0 || sweeps_done >= max_sweeps) {
-      exchange_ghosts(COMM_INCREMENTS);
       local = solver.residual(v, dv.data());
       MPI_Allreduce(&local, &worst, 1, MPI_DOUBLE, MPI_MAX, world);
       met = worst <= accept;
-      if (met) break;
     }
-    exchange_ghosts(COMM_EXTRAPOLATED);
   }
   solver.apgd_end();    // (dv as the iterations left it)
   return met;
@@ -793,7 +786,20 @@ void PairHardOverlap::find_images(int nlocal, int nall)
   wetagg::compat::forward_comm(comm, this);
   images.finish();
   for (int i = 0; i < nlocal; ++i) shared[i] = images.has_images(i) ? 1 : 0;
-  finding_shared = false;
+}
+
+// Several ranks: each ghost's owner (its rank and index there), from one forward
+// communication that sends them (a ghost filled from an earlier ghost passes that one's
+// owner on); then the owners learn who holds their atoms, which are the ones ghosts copy
+// ('shared').
+void PairHardOverlap::find_owners(int nlocal, int nall)
+{
+  direct.owners.begin(comm->me, nlocal, nall - nlocal);
+  comm_mode = COMM_OWNERS;
+  wetagg::compat::forward_comm(comm, this);
+  direct.owners.finish();
+  direct.connect(world);
+  for (int i = 0; i < nlocal; ++i) shared[i] = direct.owners.copied(i) ? 1 : 0;
 }
 
 // The atoms of the phase about to be solved, marked in 'listed' (the rows an exchange on
@@ -804,12 +810,16 @@ void PairHardOverlap::list_phase_atoms(int nlocal)
   listed.begin(nlocal + atom->nghost);
   phase_ghosts.clear();
   phase_imaged.clear();
+  phase_sent.clear();
   const auto &entries = solver.contacts();
   for (std::size_t k = solver.phase_begin(); k < entries.size(); ++k)
     for (const int p : {entries[k].i, entries[k].j}) {
       if (listed.marked(p)) continue;
       listed.mark(p);
-      if (!direct_images) continue;
+      if (!direct_images) {
+        if (p < nlocal && direct.owners.copied(p)) phase_sent.push_back(p);
+        continue;
+      }
       if (p >= nlocal)
         phase_ghosts.push_back(p);
       else if (images.has_images(p))
@@ -826,15 +836,22 @@ void PairHardOverlap::exchange(decltype(comm_mode) mode)
 {
   comm_mode = mode;
   if (!direct_images) {
-    fresh.begin(atom->nlocal + atom->nghost);
-    wetagg::compat::forward_comm(comm, this);
+    double *rows = exchanged_rows();
+    const int width = exchanged_width();
+    direct.exchange(world, rows, width, phase_sent, [&](int g, const double *row) {
+      double *dst = rows + static_cast<std::size_t>(width) * g;
+      // a ghost whose owner's increments changed: its pairs here may have been pushed
+      if (mode == COMM_INCREMENTS && (dst[0] != row[0] || dst[1] != row[1] || dst[2] != row[2]))
+        solver.mark_moved(g);
+      std::copy_n(row, width, dst);
+    });
     return;
   }
   auto copy_rows = [&](std::vector<double> &rows, int width) {
     for (const int g : phase_ghosts) std::copy_n(&rows[width * images.owner(g)], width, &rows[width * g]);
   };
   if (mode == COMM_COUNTS) return copy_rows(counts, wetagg::ContactSolver::COUPLING_SUMS);
-  if (mode == COMM_EXTRAPOLATED) return copy_rows(dvy, 3);
+  if (mode == COMM_DIRECTION) return copy_rows(dvy, 3);
   auto refresh = [&](int g, int owner) {
     double *dst = &dv[3 * g];
     const double *src = &dv[3 * owner];
@@ -873,53 +890,45 @@ void PairHardOverlap::separate_binder_pairs(int nlocal)
     for (int k = 0; k < 3; ++k) x[i][k] += dx[3 * i + k];
 }
 
+// LAMMPS's forward communication carries, for the solver, what each ghost needs to know
+// once per step: whose image it is (one rank: COMM_IMAGES) or which rank's atom it copies
+// (several: COMM_OWNERS); the rows themselves go through PairHardOverlap::exchange. Chains
+// send each atom's bounce window (COMM_WINDOW). None of these changes under periodic or
+// Lees-Edwards shifts.
 int PairHardOverlap::pack_forward_comm(int n, int *list, double *buf, int /*pbc_flag*/, int * /*pbc*/)
 {
-  // velocity increments and counts do not change under periodic or Lees-Edwards shifts
-  if (finding_shared && comm_mode == COMM_INCREMENTS)
-    for (int ii = 0; ii < n; ++ii)
-      if (list[ii] < atom->nlocal) shared[list[ii]] = 1;
-  if (comm_mode == COMM_WINDOW || comm_mode == COMM_IMAGES) {
-    for (int ii = 0; ii < n; ++ii)
-      buf[ii] = comm_mode == COMM_WINDOW ? chain_window[list[ii]] : static_cast<double>(list[ii]);
-    return n;
+  if (comm_mode == COMM_OWNERS) {
+    for (int ii = 0; ii < n; ++ii) {
+      int rank = 0, index = 0;
+      direct.owners.owner_of(list[ii], rank, index);
+      buf[2 * ii] = rank;
+      buf[2 * ii + 1] = index;
+    }
+    return 2 * n;
   }
-  // the rows the phase changed: its owned particles', and the ghosts' this exchange
-  // brought (a later swap passes them on to their images)
-  const int nlocal = atom->nlocal;
-  auto changed = [&](int j) { return j < nlocal ? listed.marked(j) : fresh.marked(j); };
-  return wetagg::pack_changed_rows(n, list, exchanged_rows(), exchanged_width(), changed, buf);
+  for (int ii = 0; ii < n; ++ii)
+    buf[ii] = comm_mode == COMM_WINDOW ? chain_window[list[ii]] : static_cast<double>(list[ii]);
+  return n;
 }
 
 void PairHardOverlap::unpack_forward_comm(int n, int first, double *buf)
 {
-  if (comm_mode == COMM_WINDOW || comm_mode == COMM_IMAGES) {
-    for (int k = 0; k < n; ++k) {
-      if (comm_mode == COMM_WINDOW)
-        chain_window[first + k] = buf[k];
-      else
-        images.set_source(first + k, static_cast<int>(buf[k]));
-    }
-    return;
+  for (int k = 0; k < n; ++k) {
+    if (comm_mode == COMM_OWNERS)
+      direct.owners.set_owner(first + k, static_cast<int>(buf[2 * k]), static_cast<int>(buf[2 * k + 1]));
+    else if (comm_mode == COMM_WINDOW)
+      chain_window[first + k] = buf[k];
+    else
+      images.set_source(first + k, static_cast<int>(buf[k]));
   }
-  double *rows = exchanged_rows();
-  const int width = exchanged_width();
-  wetagg::unpack_changed_rows(n, first, buf, width, [&](int i, const double *row) {
-    double *dst = rows + static_cast<std::size_t>(width) * i;
-    // a ghost whose owner's increments changed: its pairs here may have been pushed
-    if (comm_mode == COMM_INCREMENTS && (dst[0] != row[0] || dst[1] != row[1] || dst[2] != row[2]))
-      solver.mark_moved(i);
-    std::copy_n(row, width, dst);
-    fresh.mark(i);
-  });
 }
 
-// The rows an exchange of the solver's carries (counts, increments or extrapolated
-// increments), and how many numbers each has.
+// The rows an exchange of the solver's carries (counts, increments or those of the warm
+// start's direction), and how many numbers each has.
 double *PairHardOverlap::exchanged_rows()
 {
   if (comm_mode == COMM_COUNTS) return counts.data();
-  return comm_mode == COMM_EXTRAPOLATED ? dvy.data() : dv.data();
+  return comm_mode == COMM_DIRECTION ? dvy.data() : dv.data();
 }
 
 int PairHardOverlap::exchanged_width() const

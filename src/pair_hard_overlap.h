@@ -19,6 +19,7 @@ PairStyle(hard/overlap,PairHardOverlap);
 #include "core/size_neighbors.h"
 #include "core/stamp_marks.h"
 #include "fault_watch.h"
+#include "ghost_exchange.h"
 #include "neighbor_pairs.h"
 #include "pair.h"
 
@@ -70,7 +71,7 @@ class PairHardOverlap : public Pair {
   std::vector<char> pressed;        // owned atoms held by a persistent contact this step
   int max_sweeps;                   // limit of solver sweeps per step
   double tolerance;                 // relative violation of the restitution targets accepted
-  enum { COMM_COUNTS, COMM_INCREMENTS, COMM_EXTRAPOLATED, COMM_WINDOW, COMM_IMAGES } comm_mode;
+  enum { COMM_COUNTS, COMM_INCREMENTS, COMM_DIRECTION, COMM_WINDOW, COMM_IMAGES, COMM_OWNERS } comm_mode;
   int sweeps_done;                  // in the last step
   bigint unconverged_steps;         // steps that hit max_sweeps
   bigint cascades;                  // rounds of collisions caused by other collisions
@@ -96,16 +97,14 @@ class PairHardOverlap : public Pair {
   wetagg::SizeNeighborList own_pairs;
   bigint own_pairs_build = -1;                   // neighbor->ncalls it was made after
   std::vector<double> dv;           // velocity increments in a step, 3 per owned+ghost atom
-  std::vector<double> dvy;          // increments of the extrapolated impulses (solver)
+  std::vector<double> dvy;          // increments along the warm start's direction (warm_start)
   std::vector<double> counts;       // coupling sums (ContactSolver::COUPLING_SUMS) per owned+ghost atom
   std::vector<double> inv_mass;
   std::vector<double> dx;           // position corrections of owned atoms (rule contact)
-  // owned atoms that some rank or periodic image holds as a ghost (the forward
-  // communication sends them), found by the first exchange of increments of each solve:
-  // a phase none of whose pairs has such an atom or a ghost, on any rank, changes no
-  // ghost's increments, so the exchange after it is skipped
+  // owned atoms that some rank or periodic image holds as a ghost, found at the start of
+  // each solve (find_images, find_owners): a phase none of whose pairs has such an atom or
+  // a ghost, on any rank, changes no ghost's increments, so the exchange after it is skipped
   std::vector<char> shared;
-  bool finding_shared = false;
   // on one rank the solver's exchanges copy the rows of the phase's ghosts from their owners
   // (core/ghost_images.h), and after a phase the rows of the images of its particles,
   // instead of communicating every ghost's (the same values where anyone reads them)
@@ -114,9 +113,13 @@ class PairHardOverlap : public Pair {
   std::vector<int> phase_ghosts;    // the ghosts in the phase's pairs
   std::vector<int> phase_imaged;    // the phase's owned particles that have images
   wetagg::StampMarks listed;        // list_phase_atoms(): the atoms of the current phase
-  // several ranks: the ghosts whose rows the current exchange brought (passed on to images)
-  wetagg::StampMarks fresh;
+  // several ranks: the solver's exchanges send the rows of the phase's owned particles that
+  // ghosts copy (phase_sent) straight to the ranks holding those ghosts (ghost_exchange.h),
+  // with the owners found once per step
+  wetagg::GhostExchange direct;
+  std::vector<int> phase_sent;
   void find_images(int nlocal, int nall);
+  void find_owners(int nlocal, int nall);
   void list_phase_atoms(int nlocal);
   void exchange(decltype(comm_mode) mode);
   double *exchanged_rows();

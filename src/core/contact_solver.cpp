@@ -451,8 +451,8 @@ int ContactSolver::worst_contact(const double *const *v, const double *dv, doubl
   return worst;
 }
 
-void ContactSolver::apgd_begin(const double *const *v, double *dvx, double *dvy, int nowned, int nall,
-                               const double *inv_mass, bool all_rows, const char *shared)
+void ContactSolver::apgd_begin(const double *const *v, double *dvx, int nowned, int nall, const double *inv_mass,
+                               const char *shared)
 {
   ximp_.resize(coupled_.size());
   step_.assign(coupled_.size(), 0.0);
@@ -498,18 +498,10 @@ void ContactSolver::apgd_begin(const double *const *v, double *dvx, double *dvy,
     row_of_[p] = -1;
     for (int d = 0; d < 3; ++d) rows_x_[3 * t + d] = dvx[3 * p + d];
   }
-  // (dvy starts as dvx)
+  // (the extrapolation starts as the increments)
   rows_y_ = rows_x_;
   before_ = rows_x_;
-  // a ghost's row comes from its owner, which may hold the ghost's pair outside its own
-  // coupled set (an isolated pair there): every row must then start current, else the
-  // touched particles' rows are the ones an exchange reads
-  if (all_rows)
-    std::copy(dvx, dvx + 3 * static_cast<std::size_t>(nall), dvy);
-  else
-    for (const int p : touched_) std::copy(dvx + 3 * p, dvx + 3 * p + 3, dvy + 3 * p);
   full_dvx_ = dvx;
-  full_dvy_ = dvy;
   theta_ = 1.0;
   hot_current_ = true;
 }
@@ -519,7 +511,6 @@ void ContactSolver::publish_row(std::size_t t)
   const int p = touched_[t];
   for (int d = 0; d < 3; ++d) {
     full_dvx_[3 * p + d] = rows_x_[3 * t + d];
-    full_dvy_[3 * p + d] = rows_y_[3 * t + d];
   }
 }
 
@@ -536,7 +527,6 @@ void ContactSolver::apgd_collect()
     const int p = touched_[t];
     for (int d = 0; d < 3; ++d) {
       rows_x_[3 * t + d] = full_dvx_[3 * p + d];
-      rows_y_[3 * t + d] = full_dvy_[3 * p + d];
     }
   }
 }
@@ -608,11 +598,12 @@ void ContactSolver::advance(double restart_sum)
     theta_ = next;
   }
   // y = x_new + beta (x_new - x_old): for the impulses, formed by the next gradient step as
-  // it reads them; for the owned rows, one pass over them instead of a second spread over
-  // the pairs (before_ holds the rows as the last iteration, or apgd_begin, left them; the
-  // ghosts' rows come from their owners)
+  // it reads them; for the rows, one pass over them instead of a second spread over the
+  // pairs (before_ holds the rows as the last iteration, or apgd_begin, left them). A
+  // ghost's row, received from its owner, is extrapolated here as its owner extrapolates
+  // it: beta is the same on every rank, and so are the numbers
   beta_ = beta;
-  for (std::size_t t = 0; t < owned_touched_; ++t)
+  for (std::size_t t = 0; t < touched_.size(); ++t)
     for (int d = 0; d < D; ++d) {
       const double now = rows_x_[3 * t + d];
       rows_y_[3 * t + d] = beta == 0.0 ? now : now + beta * (now - before_[3 * t + d]);

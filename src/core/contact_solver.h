@@ -176,29 +176,28 @@ class ContactSolver {
   // dense agglomerate, a dense granular flow). Start after the first sweep; each
   // iteration is gradient_step (local: the projected step, applied to the impulses and
   // the increments dvx; its return value summed over ranks), then advance with that global
-  // sum (the extrapolation, dvy). dvx: increments of the current impulses, dvy: of the
-  // extrapolated ones (both 3 per particle, the caller's arrays). The iterations work on
-  // compact copies of the rows of the coupled pairs' particles: apgd_publish() writes the
-  // owned ones back to dvx and dvy (before the caller sends ghosts' rows from them; with
-  // 'shared', only those of the particles marked there, the ones that ghosts copy), and
-  // apgd_collect() reads the ghosts' rows from them (after the caller has received those;
-  // outside the iterations, between apgd_begin and apgd_end, both do nothing);
-  // the ghosts' rows of dvy must be current before each gradient_step, those of dvx for
-  // residual(), which reads the copies while the iterations run. apgd_begin sets dvy from
-  // dvx on those particles, and on all nall rows with all_rows, which is needed wherever
-  // the iterations exchange ghosts' rows: an owner may not couple a pair that another rank
-  // or image does, so its row must start current too. v: the velocities at the start of
-  // the step, as for sweep; apgd_begin reads them once (they do not change while a phase
-  // iterates). Particles below nowned are owned.
-  void apgd_begin(const double *const *v, double *dvx, double *dvy, int nowned, int nall,
-                  const double *inv_mass, bool all_rows = true, const char *shared = nullptr);
+  // sum (the extrapolation). dvx: increments of the current impulses (3 per particle, the
+  // caller's array). The iterations work on compact copies of the rows of the coupled
+  // pairs' particles, of the increments and of their extrapolation: apgd_publish() writes
+  // the owned rows of the increments back to dvx (before the caller sends ghosts' rows
+  // from it; with 'shared', only those of the particles marked there, the ones that ghosts
+  // copy), and apgd_collect() reads the ghosts' rows from it (after the caller has
+  // received those). Both do nothing before apgd_begin and after apgd_end. The ghosts'
+  // rows must be current before each advance: advance extrapolates every row, a ghost's
+  // from its increments as its owner does, so the extrapolation needs no exchange of its
+  // own (the same numbers from the same numbers). residual() reads the copies while the
+  // iterations run. v: the velocities at the start of the step, as for sweep; apgd_begin
+  // reads them once (they do not change while a phase iterates). Particles below nowned
+  // are owned.
+  void apgd_begin(const double *const *v, double *dvx, int nowned, int nall, const double *inv_mass,
+                  const char *shared = nullptr);
   double apgd_gradient_step();
   void apgd_advance(double restart_sum);
   void apgd_publish();
   void apgd_collect();
-  // Ends the iterations: all owned rows go back to dvx and dvy, and the
-  // impulses, kept in their contiguous copy while they run, to contacts(). Call it before
-  // reading contacts(), dvx or dvy after apgd_begin (set_weights, activate and
+  // Ends the iterations: all owned rows go back to dvx, and the impulses, kept in their
+  // contiguous copy while they run, to contacts(). Call it before reading contacts() or
+  // dvx after apgd_begin (set_weights, activate and
   // displacements call it themselves; a second call does nothing).
   void apgd_end();
 
@@ -291,8 +290,8 @@ class ContactSolver {
   std::vector<int> published_;      // the owned ones apgd_publish() writes back
   void publish_row(std::size_t t);
   std::vector<int> row_of_;         // apgd_begin(): a particle's place in touched_ (-1 between)
-  std::vector<double> rows_x_, rows_y_;    // their rows of dvx and dvy (3 each) while the iterations run
-  double *full_dvx_ = nullptr, *full_dvy_ = nullptr;    // the caller's arrays (apgd_begin)
+  std::vector<double> rows_x_, rows_y_;    // their rows of the increments and of the extrapolated ones
+  double *full_dvx_ = nullptr;    // the caller's array (apgd_begin)
   std::vector<char> held_;          // owned particles with a persistent impulse (displacements)
   struct Hot {                      // a coupled pair as the APGD iterations read it
     int ri, rj;                     // where its particles' rows begin in rows_x_ and rows_y_
@@ -301,7 +300,7 @@ class ContactSolver {
     double inv_i, inv_j;
   };
   std::vector<Hot> hot_;
-  std::vector<double> before_;      // advance(): rows_x_ of the owned touched particles before it
+  std::vector<double> before_;      // advance(): rows_x_ before it
   template <int D>
   static double increment_normal(const Hot &h, const double *rows);
   // the iterations over D components: 2 where every normal has n[2] == 0 (planar_: 2D),

@@ -70,7 +70,7 @@ Result resolve(const State &s, double tol, bool warm, bool skip_unmoved = false)
   solver.set_skip_unmoved(skip_unmoved);
   add_overlapping_pairs(solver, s.n(), x.data(), s.v.data(), s.m, s.wet, s.dp, 0.5, true);
   const int n = s.n();
-  std::vector<double> sums, dv(3 * n, 0.0), dvy(3 * n, 0.0), inv(n);
+  std::vector<double> sums, dv(3 * n, 0.0), inv(n);
   for (int i = 0; i < n; ++i) inv[i] = 1.0 / s.m[i];
   std::vector<const double *> vp(n);
   for (int i = 0; i < n; ++i) vp[i] = &s.v[3 * i];
@@ -84,7 +84,7 @@ Result resolve(const State &s, double tol, bool warm, bool skip_unmoved = false)
     solver.sweep(vp.data(), dv.data(), inv.data(), n);
     ++out.iterations;
     if (multi && solver.residual(vp.data(), dv.data()) > accept) {
-      solver.apgd_begin(vp.data(), dv.data(), dvy.data(), n, n, inv.data());
+      solver.apgd_begin(vp.data(), dv.data(), n, n, inv.data());
       bool met = false;
       while (!met && out.iterations < budget) {
         const double restart = solver.apgd_gradient_step();
