@@ -42,7 +42,6 @@ add_library(wetagg_core STATIC
   src/core/restitution_table.cpp
   src/core/bridge_network.cpp
   src/core/affine_skin.cpp
-  src/core/ghost_images.cpp
   src/core/ghost_owners.cpp
   src/core/size_neighbors.cpp)
 target_include_directories(wetagg_core PUBLIC ${CMAKE_SOURCE_DIR}/src)

@@ -114,10 +114,12 @@ void FixBinderStokes::init()
       error->one(FLERR, "Fix {}: atom {} of group {} has diameter {}; viscosity needs positive "
                  "diameters", style, atom->tag[i], group->names[igroup], 2.0 * atom->radius[i]);
   }
+  contact_list = nullptr;
   if (capture.on()) {
-    auto *pair = static_cast<PairHardOverlap *>(force->pair_match("hard/overlap", 1));
-    if (!pair) error->all(FLERR, "Fix {} capture needs pair_style hard/overlap (its contact list)", style);
-    pair->want_neighbors();    // read at the end of the step, after the step's moves
+    contact_list = static_cast<PairHardOverlap *>(force->pair_match("hard/overlap", 1));
+    if (!contact_list)
+      error->all(FLERR, "Fix {} capture needs pair_style hard/overlap (its contact list)", style);
+    contact_list->want_neighbors();    // read at the end of the step, after the step's moves
   }
 
   // the fix moves its atoms itself: no other integrator may move them too
@@ -314,8 +316,7 @@ void FixBinderStokes::end_of_step()
 
 int FixBinderStokes::capture_dry_atoms()
 {
-  // (init() made sure the style is there, alone or under pair_style hybrid)
-  auto *pair = static_cast<PairHardOverlap *>(force->pair_match("hard/overlap", 1));
-  wetagg::count_wet_contacts(lmp, pair->neighbors(), groupbit, touching);
+  // (init() found the style, alone or under pair_style hybrid)
+  wetagg::count_wet_contacts(lmp, contact_list->neighbors(), groupbit, touching);
   return wetagg::wet_atoms(lmp, touching, capture, groupbit, release_bits, centre);
 }

@@ -48,6 +48,7 @@ class FixBinderStokes : public Fix {
   double captured;         // atoms captured since the fix was defined
   double centre[3];        // group centre of mass (unwrapped) at the start of the step
   std::vector<int> touching;    // per owned atom: members it overlaps (capture)
+  class PairHardOverlap *contact_list = nullptr;    // capture: whose neighbors() it reads (init)
 
   double relaxation_time(int i) const;
   int capture_dry_atoms();

@@ -15,7 +15,6 @@
 #include "core/ghost_owners.h"
 
 #include <mpi.h>
-#include <algorithm>
 #include <vector>
 
 namespace wetagg {

@@ -590,10 +590,7 @@ bool PairHardOverlap::solve_step(int nlocal, int nall, double &fastest)
   MPI_Allreduce(&first_flags, &flags, 1, MPI_INT, MPI_BOR, world);
   shared.assign(nlocal, 0);
   direct_images = comm->nprocs == 1;
-  if (direct_images)
-    find_images(nlocal, nall);
-  else
-    find_owners(nlocal, nall);
+  find_owners(nlocal, nall);
   list_phase_atoms(nlocal);
   while (true) {
     converged = solve_contacts(nlocal, nall, accept, flags & wetagg::ContactSolver::PHASE_GHOSTS);
@@ -776,29 +773,16 @@ bool PairHardOverlap::solve_contacts(int nlocal, int nall, double accept, bool p
   return met;
 }
 
-// One rank: which owned atom each ghost is an image of, from one forward communication
-// that sends indices (ghosts filled from earlier ghosts resolve to those ghosts' owners);
-// the owners with images are the atoms that ghosts copy ('shared').
-void PairHardOverlap::find_images(int nlocal, int nall)
-{
-  images.begin(nlocal, nall - nlocal);
-  comm_mode = COMM_IMAGES;
-  wetagg::compat::forward_comm(comm, this);
-  images.finish();
-  for (int i = 0; i < nlocal; ++i) shared[i] = images.has_images(i) ? 1 : 0;
-}
-
-// Several ranks: each ghost's owner (its rank and index there), from one forward
-// communication that sends them (a ghost filled from an earlier ghost passes that one's
-// owner on); then the owners learn who holds their atoms, which are the ones ghosts copy
-// ('shared').
+// Each ghost's owner (its rank and index there), from one forward communication that sends
+// them (a ghost filled from an earlier ghost passes that one's owner on); on several ranks
+// the owners then learn who holds their atoms. 'shared': the owned atoms that ghosts copy.
 void PairHardOverlap::find_owners(int nlocal, int nall)
 {
   direct.owners.begin(comm->me, nlocal, nall - nlocal);
   comm_mode = COMM_OWNERS;
   wetagg::compat::forward_comm(comm, this);
   direct.owners.finish();
-  direct.connect(world);
+  if (!direct_images) direct.connect(world);
   for (int i = 0; i < nlocal; ++i) shared[i] = direct.owners.copied(i) ? 1 : 0;
 }
 
@@ -822,7 +806,7 @@ void PairHardOverlap::list_phase_atoms(int nlocal)
       }
       if (p >= nlocal)
         phase_ghosts.push_back(p);
-      else if (images.has_images(p))
+      else if (direct.owners.has_images(p))
         phase_imaged.push_back(p);
     }
 }
@@ -848,7 +832,7 @@ void PairHardOverlap::exchange(decltype(comm_mode) mode)
     return;
   }
   auto copy_rows = [&](std::vector<double> &rows, int width) {
-    for (const int g : phase_ghosts) std::copy_n(&rows[width * images.owner(g)], width, &rows[width * g]);
+    for (const int g : phase_ghosts) std::copy_n(&rows[width * direct.owners.owner_index(g)], width, &rows[width * g]);
   };
   if (mode == COMM_COUNTS) return copy_rows(counts, wetagg::ContactSolver::COUPLING_SUMS);
   if (mode == COMM_DIRECTION) return copy_rows(dvy, 3);
@@ -858,9 +842,9 @@ void PairHardOverlap::exchange(decltype(comm_mode) mode)
     if (dst[0] != src[0] || dst[1] != src[1] || dst[2] != src[2]) solver.mark_moved(g);
     std::copy_n(src, 3, dst);
   };
-  for (const int g : phase_ghosts) refresh(g, images.owner(g));
+  for (const int g : phase_ghosts) refresh(g, direct.owners.owner_index(g));
   for (const int p : phase_imaged)
-    for (const int *g = images.images_begin(p); g != images.images_end(p); ++g) refresh(*g, p);
+    for (const int *g = direct.owners.images_begin(p); g != direct.owners.images_end(p); ++g) refresh(*g, p);
 }
 
 // Optional: moves overlapping pairs of binder-held particles apart by a fraction of their
@@ -891,10 +875,9 @@ void PairHardOverlap::separate_binder_pairs(int nlocal)
 }
 
 // LAMMPS's forward communication carries, for the solver, what each ghost needs to know
-// once per step: whose image it is (one rank: COMM_IMAGES) or which rank's atom it copies
-// (several: COMM_OWNERS); the rows themselves go through PairHardOverlap::exchange. Chains
-// send each atom's bounce window (COMM_WINDOW). None of these changes under periodic or
-// Lees-Edwards shifts.
+// once per step: which rank's atom it copies (COMM_OWNERS); the rows themselves go through
+// PairHardOverlap::exchange. Chains send each atom's bounce window (COMM_WINDOW). Neither
+// changes under periodic or Lees-Edwards shifts.
 int PairHardOverlap::pack_forward_comm(int n, int *list, double *buf, int /*pbc_flag*/, int * /*pbc*/)
 {
   if (comm_mode == COMM_OWNERS) {
@@ -906,8 +889,7 @@ int PairHardOverlap::pack_forward_comm(int n, int *list, double *buf, int /*pbc_
     }
     return 2 * n;
   }
-  for (int ii = 0; ii < n; ++ii)
-    buf[ii] = comm_mode == COMM_WINDOW ? chain_window[list[ii]] : static_cast<double>(list[ii]);
+  for (int ii = 0; ii < n; ++ii) buf[ii] = chain_window[list[ii]];
   return n;
 }
 
@@ -916,10 +898,8 @@ void PairHardOverlap::unpack_forward_comm(int n, int first, double *buf)
   for (int k = 0; k < n; ++k) {
     if (comm_mode == COMM_OWNERS)
       direct.owners.set_owner(first + k, static_cast<int>(buf[2 * k]), static_cast<int>(buf[2 * k + 1]));
-    else if (comm_mode == COMM_WINDOW)
-      chain_window[first + k] = buf[k];
     else
-      images.set_source(first + k, static_cast<int>(buf[k]));
+      chain_window[first + k] = buf[k];
   }
 }
 

@@ -13,7 +13,6 @@ PairStyle(hard/overlap,PairHardOverlap);
 #define LMP_PAIR_HARD_OVERLAP_H
 
 #include "core/contact_solver.h"
-#include "core/ghost_images.h"
 #include "core/hard_collision.h"
 #include "core/overlap_stats.h"
 #include "core/size_neighbors.h"
@@ -71,7 +70,7 @@ class PairHardOverlap : public Pair {
   std::vector<char> pressed;        // owned atoms held by a persistent contact this step
   int max_sweeps;                   // limit of solver sweeps per step
   double tolerance;                 // relative violation of the restitution targets accepted
-  enum { COMM_COUNTS, COMM_INCREMENTS, COMM_DIRECTION, COMM_WINDOW, COMM_IMAGES, COMM_OWNERS } comm_mode;
+  enum { COMM_COUNTS, COMM_INCREMENTS, COMM_DIRECTION, COMM_WINDOW, COMM_OWNERS } comm_mode;
   int sweeps_done;                  // in the last step
   bigint unconverged_steps;         // steps that hit max_sweeps
   bigint cascades;                  // rounds of collisions caused by other collisions
@@ -102,23 +101,21 @@ class PairHardOverlap : public Pair {
   std::vector<double> inv_mass;
   std::vector<double> dx;           // position corrections of owned atoms (rule contact)
   // owned atoms that some rank or periodic image holds as a ghost, found at the start of
-  // each solve (find_images, find_owners): a phase none of whose pairs has such an atom or
+  // each solve (find_owners): a phase none of whose pairs has such an atom or
   // a ghost, on any rank, changes no ghost's increments, so the exchange after it is skipped
   std::vector<char> shared;
-  // on one rank the solver's exchanges copy the rows of the phase's ghosts from their owners
-  // (core/ghost_images.h), and after a phase the rows of the images of its particles,
-  // instead of communicating every ghost's (the same values where anyone reads them)
-  bool direct_images = false;
-  wetagg::GhostImages images;
-  std::vector<int> phase_ghosts;    // the ghosts in the phase's pairs
-  std::vector<int> phase_imaged;    // the phase's owned particles that have images
-  wetagg::StampMarks listed;        // list_phase_atoms(): the atoms of the current phase
-  // several ranks: the solver's exchanges send the rows of the phase's owned particles that
-  // ghosts copy (phase_sent) straight to the ranks holding those ghosts (ghost_exchange.h),
-  // with the owners found once per step
+  // each ghost's owner, found at the start of each solve (core/ghost_owners.h). On one rank
+  // the solver's exchanges copy the rows of the phase's ghosts from their owners, and after
+  // a phase the rows of the images of its particles, instead of communicating every
+  // ghost's (the same values where anyone reads them); on several ranks they send the rows
+  // of the phase's owned particles that ghosts copy (phase_sent) straight to the ranks
+  // holding those ghosts (ghost_exchange.h)
+  bool direct_images = false;       // one rank
   wetagg::GhostExchange direct;
-  std::vector<int> phase_sent;
-  void find_images(int nlocal, int nall);
+  std::vector<int> phase_ghosts;    // one rank: the ghosts in the phase's pairs
+  std::vector<int> phase_imaged;    // one rank: the phase's owned particles that have images
+  std::vector<int> phase_sent;      // several ranks: the phase's owned particles ghosts copy
+  wetagg::StampMarks listed;        // list_phase_atoms(): the atoms of the current phase
   void find_owners(int nlocal, int nall);
   void list_phase_atoms(int nlocal);
   void exchange(decltype(comm_mode) mode);

@@ -5,7 +5,7 @@ add_executable(test_core unit/test_hard_collision.cpp unit/test_restitution_tabl
   unit/test_contact_solver.cpp unit/test_agglomerate_core.cpp unit/test_binder_separation.cpp
   unit/test_binder_network.cpp unit/test_bridge_network.cpp
   unit/test_affine_skin.cpp unit/test_fragments.cpp unit/test_warm_start.cpp
-  unit/test_contact_weights.cpp unit/test_ghost_images.cpp unit/test_ghost_owners.cpp
+  unit/test_contact_weights.cpp unit/test_ghost_owners.cpp
   unit/test_stamp_marks.cpp unit/test_size_neighbors.cpp)
 target_link_libraries(test_core PRIVATE wetagg_core GTest::gtest_main)
 target_compile_definitions(test_core PRIVATE WETAGG_POTENTIALS_DIR="${CMAKE_SOURCE_DIR}/potentials"

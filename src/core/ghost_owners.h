@@ -1,6 +1,10 @@
 /* WETAGG: on any number of ranks, which rank's atom each ghost copies, and where each
    owned particle's rows go as ghosts; no LAMMPS types, no MPI.
 
+   On one rank every ghost is a periodic image of an owned particle: the pair style copies
+   the rows a phase needs from their owners (images_begin, owner_index) instead of
+   communicating every ghost's, with the same values the communication would give.
+
    LAMMPS's forward communication passes rows from swap to swap along its border lists. The
    contact solver exchanges increments between its iterations, hundreds of times per step,
    and each such exchange scanned every border atom of every swap for the few dozen rows the
@@ -28,7 +32,10 @@ class GhostOwners {
   // once every ghost has its owner: the ghosts grouped by their owners' ranks
   void finish();
 
+  // the owner's index of a ghost whose owner is 'me' (an image on this rank)
+  int owner_index(int ghost) const { return owner_index_[ghost - nlocal_]; }
   // images on this rank (ghosts whose owner is 'me'): per owned particle
+  bool has_images(int p) const { return image_start_[p + 1] > image_start_[p]; }
   const int *images_begin(int p) const { return images_.data() + image_start_[p]; }
   const int *images_end(int p) const { return images_.data() + image_start_[p + 1]; }
 

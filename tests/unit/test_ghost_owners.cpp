@@ -99,3 +99,47 @@ TEST(GhostOwners, RequestsGiveEachParticleItsSends)
   EXPECT_FALSE(rank0.copied(1));
   EXPECT_EQ(rank0.destinations(), 0);
 }
+
+// One rank: four owned particles in a periodic square; ghosts 4-6 are edge images (filled
+// from owned particles), ghost 7 a corner image filled from the edge image 5, as LAMMPS's
+// second swap fills corners from the first swap's ghosts.
+TEST(GhostOwners, OneRankCornerImagesResolveToTheirOwners)
+{
+  GhostOwners owners;
+  owners.begin(0, 4, 4);
+  fill(owners, 4, owners, 0);
+  fill(owners, 5, owners, 3);
+  fill(owners, 6, owners, 0);
+  fill(owners, 7, owners, 5);
+  owners.finish();
+  EXPECT_EQ(owners.owner_index(4), 0);
+  EXPECT_EQ(owners.owner_index(5), 3);
+  EXPECT_EQ(owners.owner_index(6), 0);
+  EXPECT_EQ(owners.owner_index(7), 3);
+  EXPECT_EQ(images_of(owners, 0), (std::vector<int>{4, 6}));
+  EXPECT_TRUE(images_of(owners, 1).empty());
+  EXPECT_TRUE(images_of(owners, 2).empty());
+  EXPECT_EQ(images_of(owners, 3), (std::vector<int>{5, 7}));
+  EXPECT_TRUE(owners.has_images(0));
+  EXPECT_FALSE(owners.has_images(1));
+  EXPECT_TRUE(owners.has_images(3));
+  EXPECT_EQ(owners.sources(), 0);    // nothing from other ranks
+  EXPECT_TRUE(owners.copied(3));
+  EXPECT_FALSE(owners.copied(2));
+}
+
+// A second step with other ghosts forgets the first's.
+TEST(GhostOwners, OneRankBeginForgetsThePreviousGhosts)
+{
+  GhostOwners owners;
+  owners.begin(0, 2, 3);
+  for (int g = 2; g < 5; ++g) owners.set_owner(g, 0, 0);
+  owners.finish();
+  EXPECT_EQ(images_of(owners, 0), (std::vector<int>{2, 3, 4}));
+  owners.begin(0, 3, 1);
+  owners.set_owner(3, 0, 2);
+  owners.finish();
+  EXPECT_TRUE(images_of(owners, 0).empty());
+  EXPECT_EQ(images_of(owners, 2), (std::vector<int>{3}));
+  EXPECT_EQ(owners.owner_index(3), 2);
+}
