@@ -19,17 +19,30 @@ void SizeNeighborList::build(const double *const *x, const double *radius, int n
                              double skin)
 {
   // the bounding box of the finite positions (a non-finite one, which the pair style
-  // reports as an error, lands in a corner cell and pairs with nothing)
-  double lo[3] = {0.0, 0.0, 0.0}, hi[3] = {0.0, 0.0, 0.0}, rmax = 0.0;
-  bool first = true;
+  // reports as an error, lands in a corner cell and pairs with nothing). First plainly: a
+  // NaN never wins a comparison, so only an infinity (or no particle) leaves the box
+  // unbounded, and then the careful pass below skips the particles that are not finite.
+  double lo[3] = {HUGE_VAL, HUGE_VAL, HUGE_VAL}, hi[3] = {-HUGE_VAL, -HUGE_VAL, -HUGE_VAL}, rmax = 0.0;
   for (int p = 0; p < nall; ++p) {
-    rmax = std::max(rmax, radius[p]);
-    if (!(std::isfinite(x[p][0]) && std::isfinite(x[p][1]) && std::isfinite(x[p][2]))) continue;
+    rmax = radius[p] > rmax ? radius[p] : rmax;
     for (int d = 0; d < 3; ++d) {
-      lo[d] = first ? x[p][d] : std::min(lo[d], x[p][d]);
-      hi[d] = first ? x[p][d] : std::max(hi[d], x[p][d]);
+      const double at = x[p][d];
+      lo[d] = at < lo[d] ? at : lo[d];
+      hi[d] = at > hi[d] ? at : hi[d];
     }
-    first = false;
+  }
+  if (!(std::isfinite(lo[0]) && std::isfinite(lo[1]) && std::isfinite(lo[2]) && std::isfinite(hi[0]) &&
+        std::isfinite(hi[1]) && std::isfinite(hi[2]))) {
+    bool first = true;
+    for (int d = 0; d < 3; ++d) lo[d] = hi[d] = 0.0;
+    for (int p = 0; p < nall; ++p) {
+      if (!(std::isfinite(x[p][0]) && std::isfinite(x[p][1]) && std::isfinite(x[p][2]))) continue;
+      for (int d = 0; d < 3; ++d) {
+        lo[d] = first ? x[p][d] : std::min(lo[d], x[p][d]);
+        hi[d] = first ? x[p][d] : std::max(hi[d], x[p][d]);
+      }
+      first = false;
+    }
   }
   const double reach = (2.0 * rmax + skin) * (1.0 + CELL_MARGIN);
   const double most = static_cast<double>(std::max(MIN_CELLS, CELLS_PER_PARTICLE * nall));
@@ -58,17 +71,26 @@ void SizeNeighborList::build(const double *const *x, const double *radius, int n
     return t >= 0.0 ? (t < cells_[d] ? static_cast<int>(t) : cells_[d] - 1) : 0;
   };
 
+  // The cells are framed by empty ones (a column each side along x, a row each side along y
+  // and, in space, a layer above), so that every cell of a particle's stencil exists and the
+  // pair loop below needs no test at the edges.
+  const bool layers = cells_[2] > 1;
+  const int row = cells_[0] + 2, layer = row * (cells_[1] + 2);
+  const int ncells = layer * (cells_[2] + (layers ? 1 : 0));
+
   // the particles in cell order (ascending index within a cell), packed with their radii
-  const int ncells = static_cast<int>(total);
   cell_of_.resize(nall);
   cell_start_.assign(ncells + 1, 0);
   for (int p = 0; p < nall; ++p) {
-    const int c = (cell_index(2, x[p][2]) * cells_[1] + cell_index(1, x[p][1])) * cells_[0] + cell_index(0, x[p][0]);
+    // (a single layer of cells, as in the plane, needs no index along z)
+    const int z = layers ? cell_index(2, x[p][2]) : 0;
+    const int c = z * layer + (cell_index(1, x[p][1]) + 1) * row + cell_index(0, x[p][0]) + 1;
     cell_of_[p] = c;
     ++cell_start_[c + 1];
   }
   for (int c = 0; c < ncells; ++c) cell_start_[c + 1] += cell_start_[c];
   order_.resize(nall);
+  slot_cell_.resize(nall);
   packed_.resize(4 * static_cast<std::size_t>(nall));
   {
     std::vector<int> &fill = start_;    // (scratch until the list is made)
@@ -76,6 +98,7 @@ void SizeNeighborList::build(const double *const *x, const double *radius, int n
     for (int p = 0; p < nall; ++p) {
       const int s = fill[cell_of_[p]]++;
       order_[s] = p;
+      slot_cell_[s] = cell_of_[p];
       double *q = &packed_[4 * static_cast<std::size_t>(s)];
       q[0] = x[p][0];
       q[1] = x[p][1];
@@ -90,51 +113,41 @@ void SizeNeighborList::build(const double *const *x, const double *radius, int n
   // index (so under the owned one of an owned particle and a ghost). A candidate is written
   // and kept or overwritten by the next without a branch on the outcome: which candidates
   // pair is close to random, and mispredicted branches were most of the time of a
-  // branching loop.
+  // branching loop. The rows of three cells ahead begin at these offsets from the cell:
+  const int ahead[4] = {row - 1, layer - row - 1, layer - 1, layer + row - 1};
+  const int rows_ahead = layers ? 4 : 1;
   int kept = 0;
-  for (int cz = 0; cz < cells_[2]; ++cz)
-    for (int cy = 0; cy < cells_[1]; ++cy)
-      for (int cx = 0; cx < cells_[0]; ++cx) {
-        const int c = (cz * cells_[1] + cy) * cells_[0] + cx;
-        if (cell_start_[c] == cell_start_[c + 1]) continue;
-        // the cells ahead, as ranges of slots: a row's cells are consecutive, and so are
-        // their slots; the first range (this cell after the particle, then the cell +x)
-        // starts at each particle
-        int ranges[5][2], nranges = 1, width = 0;
-        ranges[0][1] = cell_start_[c + (cx + 1 < cells_[0] ? 2 : 1)];
-        auto add_row = [&](int z, int y) {
-          if (z >= cells_[2] || y < 0 || y >= cells_[1]) return;
-          const int row = (z * cells_[1] + y) * cells_[0];
-          ranges[nranges][0] = cell_start_[row + std::max(cx - 1, 0)];
-          ranges[nranges][1] = cell_start_[row + std::min(cx + 1, cells_[0] - 1) + 1];
-          width += ranges[nranges][1] - ranges[nranges][0];
-          ++nranges;
-        };
-        add_row(cz, cy + 1);
-        for (int y = cy - 1; y <= cy + 1; ++y) add_row(cz + 1, y);
-        width += ranges[0][1] - cell_start_[c];
-        // room for every candidate of the cell's particles (2 numbers each), doubling
-        const std::size_t need =
-            2 * (static_cast<std::size_t>(kept) + static_cast<std::size_t>(width) * (cell_start_[c + 1] - cell_start_[c]));
-        if (pairs_.size() < need) pairs_.resize(std::max(need, 2 * pairs_.size()));
-        int *out = pairs_.data();
-        for (int s0 = cell_start_[c]; s0 < cell_start_[c + 1]; ++s0) {
-          const int a = order_[s0];
-          const double *qa = &packed_[4 * static_cast<std::size_t>(s0)];
-          const double xa = qa[0], ya = qa[1], za = qa[2], ra = qa[3];
-          ranges[0][0] = s0 + 1;
-          for (int r = 0; r < nranges; ++r)
-            for (int s = ranges[r][0]; s < ranges[r][1]; ++s) {
-              const int b = order_[s];
-              const double *q = &packed_[4 * static_cast<std::size_t>(s)];
-              const double dx = xa - q[0], dy = ya - q[1], dz = za - q[2], cut = (ra + q[3]) + skin;
-              const int lo = std::min(a, b);
-              out[2 * kept] = lo;
-              out[2 * kept + 1] = a + b - lo;
-              kept += (lo < nowned) & (dx * dx + dy * dy + dz * dz <= cut * cut);
-            }
-        }
+  for (int s0 = 0; s0 < nall; ++s0) {
+    const int c = slot_cell_[s0];
+    // the slots to test, as ranges: the rest of this cell and the cell +x (consecutive), then
+    // each row ahead
+    int ranges[5][2];
+    ranges[0][0] = s0 + 1;
+    ranges[0][1] = cell_start_[c + 2];
+    int width = ranges[0][1] - ranges[0][0];
+    for (int r = 0; r < rows_ahead; ++r) {
+      ranges[r + 1][0] = cell_start_[c + ahead[r]];
+      ranges[r + 1][1] = cell_start_[c + ahead[r] + 3];
+      width += ranges[r + 1][1] - ranges[r + 1][0];
+    }
+    // room for every candidate (2 numbers each), doubling
+    const std::size_t need = 2 * (static_cast<std::size_t>(kept) + static_cast<std::size_t>(width));
+    if (pairs_.size() < need) pairs_.resize(std::max(need, 2 * pairs_.size()));
+    int *out = pairs_.data();
+    const int a = order_[s0];
+    const double *qa = &packed_[4 * static_cast<std::size_t>(s0)];
+    const double xa = qa[0], ya = qa[1], za = qa[2], ra = qa[3];
+    for (int r = 0; r <= rows_ahead; ++r)
+      for (int s = ranges[r][0]; s < ranges[r][1]; ++s) {
+        const int b = order_[s];
+        const double *q = &packed_[4 * static_cast<std::size_t>(s)];
+        const double dx = xa - q[0], dy = ya - q[1], dz = za - q[2], cut = (ra + q[3]) + skin;
+        const int lo = std::min(a, b);
+        out[2 * kept] = lo;
+        out[2 * kept + 1] = a + b - lo;
+        kept += (lo < nowned) & (dx * dx + dy * dy + dz * dz <= cut * cut);
       }
+  }
 
   // the pairs under their lower index, each list in ascending index of the other end: the
   // pairs in ascending order of their upper end first (a counting sort, which has no

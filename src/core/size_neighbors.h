@@ -44,7 +44,7 @@ class SizeNeighborList {
   std::vector<int> ilist_, numneigh_;
   std::vector<int *> firstneigh_;
   // the particles in cell order: their indices, cell of each particle, first slot of each cell
-  std::vector<int> order_, cell_of_, cell_start_;
+  std::vector<int> order_, cell_of_, cell_start_, slot_cell_;
   std::vector<double> packed_;    // x, y, z, radius per slot
   std::vector<int> pairs_;        // the pairs found, lower index first
   std::vector<int> upper_start_, by_upper_;    // the same in ascending order of the upper end
