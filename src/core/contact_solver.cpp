@@ -44,6 +44,7 @@ bool ContactSolver::add(int i, int j, const double *n, double arm, double since,
   c.g0 = v_rel[0] * c.n[0] + v_rel[1] * c.n[1] + v_rel[2] * c.n[2];
   if (c.g0 >= 0.0) return false;
   c.mu = mi * mj / (mi + mj);
+  c.root_mu = std::sqrt(c.mu);
   c.target = -e * c.g0;
   c.e = e;
   c.later = false;
@@ -72,6 +73,7 @@ void ContactSolver::add_candidate(int i, int j, const double *n, double arm, dou
   c.since = 0.0;
   for (int k = 0; k < 3; ++k) c.n[k] = n[k];
   c.mu = mi * mj / (mi + mj);
+  c.root_mu = std::sqrt(c.mu);
   c.target = 0.0;
   c.e = e;
   c.later = false;
@@ -284,7 +286,7 @@ void ContactSolver::coupling(int n, std::vector<double> &sums) const
   // they were cleared to, bit for bit what adding them would leave
   for (std::size_t k = phase_start_; k < contacts_.size(); ++k) {
     const Contact &c = contacts_[k];
-    const double a = std::sqrt(c.mu);
+    const double a = c.root_mu;
     const double *u = c.n;
     const double terms[COUPLING_SUMS] = {a, a * u[0] * u[0], a * u[1] * u[1], a * u[2] * u[2],
                                          a * u[0] * u[1], a * u[0] * u[2], a * u[1] * u[2]};
@@ -329,7 +331,7 @@ bool ContactSolver::set_weights(const std::vector<double> &sums, const double *i
   coupled_.clear();
   for (std::size_t k = phase_start_; k < contacts_.size(); ++k) {
     Contact &c = contacts_[k];
-    const double root = std::sqrt(c.mu);
+    const double root = c.root_mu;
     const double *si = &sums[COUPLING_SUMS * static_cast<std::size_t>(c.i)];
     const double *sj = &sums[COUPLING_SUMS * static_cast<std::size_t>(c.j)];
     const double ci = planar_ ? cosine_coupling<2>(si, c.n, root) : cosine_coupling<3>(si, c.n, root);

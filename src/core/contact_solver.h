@@ -41,6 +41,7 @@ struct Contact {
   double arm;         // centre distance at which the impulse acts (virial)
   double since;       // time since contact within the step (0: persistent contact)
   double mu;          // reduced mass
+  double root_mu;     // sqrt(mu), which the relaxation weights of every phase read
   double target;      // required normal relative velocity after the step (>= 0)
   double weight;      // relaxation w_k, set by ContactSolver::set_weights
   double impulse;     // accumulated impulse P_k >= 0 along n
