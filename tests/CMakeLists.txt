@@ -84,6 +84,9 @@ wetagg_python_test(tools_sweep tools/test_sweep.py tools 600)
 wetagg_python_test(tools_breakage tools/test_breakage.py tools 600)
 wetagg_python_test(tools_transition tools/test_transition.py tools 60)
 wetagg_python_test(tools_overlap_depth tools/test_overlap_depth.py tools 60)
+# the pair search's benchmark runs, and its list is every pair of its configurations
+wetagg_python_test(tools_bench_neighbor_build tools/test_bench_neighbor_build.py tools 120
+                   $<TARGET_FILE:bench_neighbor_build>)
 wetagg_python_test(regression_table1 regression/table1.py regression 2400)
 wetagg_python_test(regression_agglomerate regression/agglomerate.py regression 2400)
 wetagg_python_test(regression_bridges_f regression/bridges_f.py regression 2400)
