@@ -43,7 +43,8 @@ class SizeNeighborList {
   std::vector<int> start_, neighbors_;    // where each owned particle's neighbors begin
   std::vector<int> ilist_, numneigh_;
   std::vector<int *> firstneigh_;
-  // the particles in cell order: their indices, cell of each particle, first slot of each cell
+  // the particles in cell order: their indices, cell of each particle, first slot of each
+  // cell (the cells framed by empty ones, see build), cell of each slot
   std::vector<int> order_, cell_of_, cell_start_, slot_cell_;
   std::vector<double> packed_;    // x, y, z, radius per slot
   std::vector<int> pairs_;        // the pairs found, lower index first
