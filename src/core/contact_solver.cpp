@@ -82,7 +82,6 @@ void ContactSolver::add_candidate(int i, int j, const double *n, double arm, dou
   c.impulse = 0.0;
   c.hint = 0.0;
   c.g0 = 0.0;
-  c.allow = allow;
   planar_ = planar_ && c.n[2] == 0.0;
   const int slot = static_cast<int>(slots_.size());
   const int index = static_cast<int>(candidates_.size());

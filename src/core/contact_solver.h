@@ -50,8 +50,6 @@ struct Contact {
   bool later;         // the pair collided again in a later phase (a newer entry follows)
   bool network;       // an e = 0 pair of binder-held particles (see activate())
   double hint;        // warm start: the pair's impulse in its previous phase (see warm_start)
-  double allow = 0.0; // a candidate short of contact: the approach speed that closes its gap
-                      // within a step (see add_candidate); 0 for every other entry
 };
 
 class ContactSolver {
@@ -259,7 +257,8 @@ class ContactSolver {
     int entry, i, j, key;
     bool network, waiting;
     double n[3];
-    double allow;
+    double allow;    // a candidate short of contact: the approach speed that closes its gap
+                     // within a step (add_candidate); 0 for every other pair
   };
   std::vector<Watch> slots_;
   std::vector<int> order_;            // key -> slot, for the solved pairs (a key is used once)
