@@ -813,38 +813,27 @@ void PairHardOverlap::list_phase_atoms(int nlocal)
 
 // The solver's exchanges of per-atom rows from owners to ghosts. On one rank: the phase's
 // ghosts' rows from their owners (all that the phase reads of ghosts), and for increments
-// also every image of the phase's atoms (the only owners whose increments changed), marking
-// those whose rows change as moved, as unpack_forward_comm does. On several ranks: LAMMPS's
-// forward communication of the rows that changed (pack_forward_comm).
+// also every image of the phase's atoms (the only owners whose increments changed). On
+// several ranks: the rows of the phase's owned atoms that ghosts copy, straight to the ranks
+// holding those ghosts (ghost_exchange.h). Either way a ghost whose increments change is
+// marked as moved: its pairs here may have been pushed.
 void PairHardOverlap::exchange(decltype(comm_mode) mode)
 {
   comm_mode = mode;
-  if (!direct_images) {
-    double *rows = exchanged_rows();
-    const int width = exchanged_width();
-    direct.exchange(world, rows, width, phase_sent, [&](int g, const double *row) {
-      double *dst = rows + static_cast<std::size_t>(width) * g;
-      // a ghost whose owner's increments changed: its pairs here may have been pushed
-      if (mode == COMM_INCREMENTS && (dst[0] != row[0] || dst[1] != row[1] || dst[2] != row[2]))
-        solver.mark_moved(g);
-      std::copy_n(row, width, dst);
-    });
-    return;
-  }
-  auto copy_rows = [&](std::vector<double> &rows, int width) {
-    for (const int g : phase_ghosts) std::copy_n(&rows[width * direct.owners.owner_index(g)], width, &rows[width * g]);
+  double *rows = exchanged_rows();
+  const int width = exchanged_width();
+  auto take = [&](int g, const double *row) {
+    double *dst = rows + static_cast<std::size_t>(width) * g;
+    if (mode == COMM_INCREMENTS && (dst[0] != row[0] || dst[1] != row[1] || dst[2] != row[2]))
+      solver.mark_moved(g);
+    std::copy_n(row, width, dst);
   };
-  if (mode == COMM_COUNTS) return copy_rows(counts, wetagg::ContactSolver::COUPLING_SUMS);
-  if (mode == COMM_DIRECTION) return copy_rows(dvy, 3);
-  auto refresh = [&](int g, int owner) {
-    double *dst = &dv[3 * g];
-    const double *src = &dv[3 * owner];
-    if (dst[0] != src[0] || dst[1] != src[1] || dst[2] != src[2]) solver.mark_moved(g);
-    std::copy_n(src, 3, dst);
-  };
-  for (const int g : phase_ghosts) refresh(g, direct.owners.owner_index(g));
+  if (!direct_images) return direct.exchange(world, rows, width, phase_sent, take);
+  auto row_of = [&](int p) { return rows + static_cast<std::size_t>(width) * p; };
+  for (const int g : phase_ghosts) take(g, row_of(direct.owners.owner_index(g)));
+  if (mode != COMM_INCREMENTS) return;
   for (const int p : phase_imaged)
-    for (const int *g = direct.owners.images_begin(p); g != direct.owners.images_end(p); ++g) refresh(*g, p);
+    for (const int *g = direct.owners.images_begin(p); g != direct.owners.images_end(p); ++g) take(*g, row_of(p));
 }
 
 // Optional: moves overlapping pairs of binder-held particles apart by a fraction of their
