@@ -92,7 +92,7 @@ void FaultWatch::check_atoms(const char *style)
   error->all(FLERR, what);
 }
 
-void FaultWatch::largest(double mine, const tagint *pair, double &value, tagint *ids, double *at) const
+void FaultWatch::largest(double mine, const tagint *pair, int count, double &value, tagint *ids, double *at) const
 {
   struct {
     double value;
@@ -100,10 +100,8 @@ void FaultWatch::largest(double mine, const tagint *pair, double &value, tagint 
   } in = {mine, comm->me}, out;
   MPI_Allreduce(&in, &out, 1, MPI_DOUBLE_INT, MPI_MAXLOC, world);
   value = out.value;
-  tagint both[2] = {pair[0], pair[1]};
-  MPI_Bcast(both, 2, MPI_LMP_TAGINT, out.rank, world);
-  ids[0] = both[0];
-  ids[1] = both[1];
+  for (int k = 0; k < count; ++k) ids[k] = pair[k];
+  MPI_Bcast(ids, count, MPI_LMP_TAGINT, out.rank, world);
   if (at) MPI_Bcast(at, 3, MPI_DOUBLE, out.rank, world);
 }
 
@@ -112,14 +110,14 @@ void FaultWatch::end_step(const char *style, double max_overlap, bool converged,
 {
   double mine[2] = {deepest, worst}, all[2];
   MPI_Allreduce(mine, all, 2, MPI_DOUBLE, MPI_MAX, world);
-  tagint ids[2];
+  tagint ids[3];
   double value;
   last_deepest = all[0] > 0.0 ? all[0] : 0.0;
   if (max_overlap > 0.0 && all[0] > max_overlap) {
     ++deep_steps;
     if (overlap_warnings < WARN_LIMIT) {
       double at[3] = {deep_at[0], deep_at[1], deep_at[2]};
-      largest(deepest, deep_pair, value, ids, at);
+      largest(deepest, deep_pair, 2, value, ids, at);
       ++overlap_warnings;    // on every rank: all of them take part in largest()
       if (comm->me == 0)
         error->warning(FLERR, "Pair style {}: atoms {} and {} overlap by {:.4g} of their contact "
@@ -131,15 +129,21 @@ void FaultWatch::end_step(const char *style, double max_overlap, bool converged,
   }
   if (!converged) {
     if (solve_warnings < WARN_LIMIT) {
-      largest(worst, worst_pair, value, ids);
+      largest(worst, worst_pair, 3, value, ids);
       ++solve_warnings;
-      if (comm->me == 0)
+      const char *more = solve_warnings == WARN_LIMIT ? "; further such warnings of this run are "
+                                                        "only counted (compute pair hard/overlap, element 5)" : "";
+      const double relative = fastest > 0.0 ? value / fastest : value;
+      if (comm->me == 0 && ids[2])
+        error->warning(FLERR, "Pair style {}: contact solve cut short on step {}: its {} sweeps ran "
+                       "out with atoms {} and {} still approaching at {:.3g} of the step's fastest "
+                       "approach (raise 'sweeps'){}", style, update->ntimestep, sweeps, ids[0], ids[1],
+                       relative, more);
+      else if (comm->me == 0)
         error->warning(FLERR, "Pair style {}: contact solve not converged on step {} after {} "
                        "sweeps: atoms {} and {} miss their target by {:.3g} of the step's fastest "
                        "approach (raise 'sweeps'){}", style, update->ntimestep, sweeps, ids[0],
-                       ids[1], fastest > 0.0 ? value / fastest : value,
-                       solve_warnings == WARN_LIMIT ? "; further such warnings of this run are "
-                       "only counted (compute pair hard/overlap, element 5)" : "");
+                       ids[1], relative, more);
     }
   }
 }

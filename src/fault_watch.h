@@ -44,11 +44,15 @@ class FaultWatch : protected Pointers {
       for (int k = 0; k < 3; ++k) deep_at[k] = where[k];
     }
   }
-  void note_unconverged(double violation, tagint a, tagint b)
+  // cut: the phase met its targets as the budget ran out, but left this pair approaching
+  // (violation: its approach speed), so the step's cascade of phases was cut short
+  void note_unconverged(double violation, tagint a, tagint b, bool cut = false)
   {
+    if (violation <= worst) return;
     worst = violation;
     worst_pair[0] = a;
     worst_pair[1] = b;
+    worst_pair[2] = cut ? 1 : 0;
   }
   // Collective: warns (rank 0) about an overlap beyond max_overlap and an unconverged solve
   // (reference: the step's fastest approach speed, for the relative size of the miss).
@@ -61,11 +65,11 @@ class FaultWatch : protected Pointers {
   double last_deepest = 0.0;
 
  private:
-  // the rank with the largest value shares it with its two atom IDs
-  // (and, if 'at' is given, a position: 3 values)
-  void largest(double mine, const tagint *pair, double &value, tagint *ids, double *at = nullptr) const;
+  // the rank with the largest value shares it with its 'count' IDs (two atoms, and for a
+  // solve whether it was cut short) and, if 'at' is given, a position: 3 values
+  void largest(double mine, const tagint *pair, int count, double &value, tagint *ids, double *at = nullptr) const;
   double deepest = -1.0, worst = -1.0;
-  tagint deep_pair[2] = {0, 0}, worst_pair[2] = {0, 0};
+  tagint deep_pair[2] = {0, 0}, worst_pair[3] = {0, 0, 0};
   double deep_at[3] = {0.0, 0.0, 0.0};
   int overlap_warnings = 0, solve_warnings = 0;
 };

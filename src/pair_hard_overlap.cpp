@@ -592,11 +592,20 @@ bool PairHardOverlap::solve_step(int nlocal, int nall, double &fastest)
   direct_images = comm->nprocs == 1;
   find_owners(nlocal, nall);
   list_phase_atoms(nlocal);
+  bool cut_short = false;
   while (true) {
     converged = solve_contacts(nlocal, nall, accept, flags & wetagg::ContactSolver::PHASE_GHOSTS);
     // nothing collided, nothing was pushed; and a pair counts as pushed into approach only
     // beyond what the solver tolerance leaves
-    if (sweeps_done >= max_sweeps || fastest <= 0.0) break;
+    if (fastest <= 0.0) break;
+    if (sweeps_done >= max_sweeps) {
+      // the budget ran out as this phase converged: the step is complete only if the phase
+      // pushed no pair into approach (else the cascade was cut short, and the step is
+      // reported as unconverged, naming the pair left approaching fastest)
+      cut_short = converged && !cascade_complete(threshold, flags);
+      converged = converged && !cut_short;
+      break;
+    }
     if (flags & wetagg::ContactSolver::PHASE_SHARED) exchange(COMM_INCREMENTS);
     int pushed = 0;
     if (whole_network) {
@@ -618,13 +627,28 @@ bool PairHardOverlap::solve_step(int nlocal, int nall, double &fastest)
     warm_start(nlocal, flags);
     ++cascades;
   }
-  if (!converged) {
+  if (!converged && !cut_short) {
     double miss = 0.0;
     const int k = solver.worst_contact(v, dv.data(), miss);
     if (k >= 0)
       faults.note_unconverged(miss, atom->tag[solver.contacts()[k].i], atom->tag[solver.contacts()[k].j]);
   }
   return converged;
+}
+
+// After a phase that converged as the step's budget of sweeps ran out: whether it left no
+// pair pushed into approach beyond the threshold on any rank (else the pair approaching
+// fastest is noted for the warning). flags: the phase's, or'ed over ranks.
+bool PairHardOverlap::cascade_complete(double threshold, int flags)
+{
+  if (flags & wetagg::ContactSolver::PHASE_SHARED) exchange(COMM_INCREMENTS);
+  int i = -1, j = -1;
+  double speed = 0.0;
+  const int left_local = solver.left_pushed(atom->v, dv.data(), threshold, i, j, speed) ? 1 : 0;
+  int left = 0;
+  MPI_Allreduce(&left_local, &left, 1, MPI_INT, MPI_MAX, world);
+  if (left_local) faults.note_unconverged(speed, atom->tag[i], atom->tag[j], true);
+  return left == 0;
 }
 
 // Adds the solved increments to the owned atoms' velocities and, for rule contact, moves the

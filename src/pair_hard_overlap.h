@@ -134,6 +134,7 @@ class PairHardOverlap : public Pair {
   void warm_start(int nlocal, int flags);
   bool solve_contacts(int nlocal, int nall, double accept, bool phase_ghosts);
   bool solve_step(int nlocal, int nall, double &fastest);
+  bool cascade_complete(double threshold, int flags);
   void apply_solution(int nlocal);
   bool add_pair(int i, int j, const wetagg::PairContact &c, double r, const wetagg::ContactTiming &timing);
   void add_near(int i, int j, const wetagg::PairContact &c, double **v, double dt);

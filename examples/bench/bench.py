@@ -84,7 +84,13 @@ def loop_steps(out):
 # which rebuilds every step in shear, skin 0.3 d, LAMMPS's bins of half the list cutoff), and
 # the fastest measured in doc/performance.md ("Neighbor lists in shear"): fix neighbor/shear,
 # skin 0.5 d, bins of the list cutoff. The physics is the same; the pairs come in another order.
-NEIGHBOR = {"hard": [], "tuned": ["-var", "rebuild", "shear", "-var", "skin", "0.5", "-var", "bins", "1.5"]}
+# A third run has the deck's defaults with a solver budget that lets every step converge:
+# at this density the default of 100 sweeps per step leaves nearly every step unconverged
+# (doc/pair_hard_overlap.rst), so the first column is the speed of the default setting and
+# this one the speed of a converged solve.
+CONVERGED_SWEEPS = 1000
+NEIGHBOR = {"hard": [], "tuned": ["-var", "rebuild", "shear", "-var", "skin", "0.5", "-var", "bins", "1.5"],
+            "converged": ["-var", "sweeps", str(CONVERGED_SWEEPS)]}
 
 
 def hard_run(wd, strain, final, setting="hard"):
@@ -104,6 +110,13 @@ def hard_run(wd, strain, final, setting="hard"):
     temps = [float(l.split()[3]) for l in out.splitlines()
              if re.match(r"^\s+\d+\s+\S+\s+\S+\s+\S+\s", l) and len(l.split()) == 10]
     return wall, steps, coll, temps, out
+
+
+def steps_unconverged(out):
+    """Steps whose contact solve did not converge (the deck's last line reports compute pair
+    hard/overlap's count since the style was defined)."""
+    found = re.findall(r"^WETAGG done .* unconverged_steps (\S+)", out, re.M)
+    return int(float(found[-1])) if found else -1
 
 
 def window_halves(path):
@@ -127,19 +140,24 @@ def main():
     a = ap.parse_args()
     os.makedirs(a.workdir, exist_ok=True)
 
-    hard, tuned = [], []
-    for k in range(a.repeats):    # interleaved, so that a drift of the machine's speed hits both
+    hard, tuned, conv = [], [], []
+    for k in range(a.repeats):    # interleaved, so that a drift of the machine's speed hits all
         hard.append(hard_run(a.workdir, a.strain, k == 0))
         tuned.append(hard_run(a.workdir, a.strain, False, "tuned"))
+        conv.append(hard_run(a.workdir, a.strain, False, "converged"))
     walls = [h[0] for h in hard]
     twalls = [h[0] for h in tuned]
+    cwalls = [h[0] for h in conv]
     steps, coll = hard[0][1], hard[0][2]
     temps = hard[0][3]
     tail = temps[len(temps) // 5:]
     T = statistics.mean(tail)
     hard_stress, _ = mean_stresses(os.path.join(a.workdir, "hard.stress.dat"), discard=min(20.0, a.strain / 5))
     tuned_stress, _ = mean_stresses(os.path.join(a.workdir, "tuned.stress.dat"), discard=min(20.0, a.strain / 5))
+    conv_stress, _ = mean_stresses(os.path.join(a.workdir, "converged.stress.dat"), discard=min(20.0, a.strain / 5))
     tsteps = tuned[0][1]
+    csteps = conv[0][1]
+    unconverged = [steps_unconverged(h[4]) for h in (hard[0], tuned[0], conv[0])]
 
     zeta = -math.log(E) / math.sqrt(math.pi ** 2 + math.log(E) ** 2)
     phi = math.exp(-zeta / math.sqrt(1 - zeta ** 2) * math.atan(math.sqrt(1 - zeta ** 2) / zeta))
@@ -171,42 +189,55 @@ def main():
 
     hard_wall = statistics.median(walls)
     tuned_wall = statistics.median(twalls)
+    conv_wall = statistics.median(cwalls)
     per_strain_hard = hard_wall / a.strain
     per_strain_tuned = tuned_wall / a.strain
+    per_strain_conv = conv_wall / a.strain
     per_strain_gran = gran_wall / a.gran_strain
     paired = statistics.median(w / t for w, t in zip(walls, twalls))
+    paired_conv = statistics.median(c / w for w, c in zip(walls, cwalls))
     rows = [
-        "| | hard/overlap (WETAGG), deck defaults | hard/overlap, fix neighbor/shear | gran/hooke (stock) |",
-        "|---|---|---|---|",
-        f"| strain simulated | {a.strain:g} | {a.strain:g} | {a.gran_strain:g} |",
+        "| | hard/overlap (WETAGG), deck defaults | hard/overlap, fix neighbor/shear | "
+        f"hard/overlap, sweeps {CONVERGED_SWEEPS} | gran/hooke (stock) |",
+        "|---|---|---|---|---|",
+        f"| strain simulated | {a.strain:g} | {a.strain:g} | {a.strain:g} | {a.gran_strain:g} |",
         f"| wall time, median of {a.repeats} (s) | {hard_wall:.2f} ({', '.join('%.2f' % w for w in walls)}) | "
         f"{tuned_wall:.2f} ({', '.join('%.2f' % w for w in twalls)}) | "
+        f"{conv_wall:.2f} ({', '.join('%.2f' % w for w in cwalls)}) | "
         f"{gran_wall:.2f} ({', '.join('%.2f' % g[0] for g in gran)}) |",
-        f"| steps | {steps} | {tsteps} | {gran_steps} |",
-        f"| steps per unit strain | {steps / a.strain:.0f} | {tsteps / a.strain:.0f} | {gran_steps / a.gran_strain:.0f} |",
-        f"| collisions (impulses) | {coll:.3g} | {tuned[0][2]:.3g} | - |",
+        f"| steps | {steps} | {tsteps} | {csteps} | {gran_steps} |",
+        f"| steps per unit strain | {steps / a.strain:.0f} | {tsteps / a.strain:.0f} | {csteps / a.strain:.0f} | "
+        f"{gran_steps / a.gran_strain:.0f} |",
+        f"| steps with the solve unconverged | {unconverged[0]} | {unconverged[1]} | {unconverged[2]} | - |",
+        f"| collisions (impulses) | {coll:.3g} | {tuned[0][2]:.3g} | {conv[0][2]:.3g} | - |",
         f"| particle-steps per second | {N * steps / hard_wall:.3g} | {N * tsteps / tuned_wall:.3g} | "
-        f"{N * gran_steps / gran_wall:.3g} |",
-        f"| wall time per unit strain (s) | {per_strain_hard:.4f} | {per_strain_tuned:.4f} | {per_strain_gran:.4f} |",
+        f"{N * csteps / conv_wall:.3g} | {N * gran_steps / gran_wall:.3g} |",
+        f"| wall time per unit strain (s) | {per_strain_hard:.4f} | {per_strain_tuned:.4f} | {per_strain_conv:.4f} | "
+        f"{per_strain_gran:.4f} |",
         f"| speed ratio per unit strain | {per_strain_gran / per_strain_hard:.1f} x | "
-        f"{per_strain_gran / per_strain_tuned:.1f} x | 1 |",
+        f"{per_strain_gran / per_strain_tuned:.1f} x | {per_strain_gran / per_strain_conv:.1f} x | 1 |",
     ]
     best = max(per_strain_gran / per_strain_hard, per_strain_gran / per_strain_tuned)
     params = (f"Steady granular temperature of the hard run T = {T:.4f} (shear rate 1, d = m = 1), "
               f"v_ref = {vref:.4f}; soft spheres: zeta = {zeta:.4f}, kn = {kn:.4g}, gamma_n = {gn:.4g}, "
               f"t_c = {tc:.4g}, dt = {dt:.4g}.")
     stress = ["| stress / (rho_p d^2 rate^2) | hard/overlap, deck defaults | hard/overlap, fix neighbor/shear "
-              "| gran/hooke | gran/hooke, halves of its window |",
-              "|---|---|---|---|---|"]
-    for name, (m1, e1), (mt, et), (m2, e2), (h1, h2) in zip(NAMES, hard_stress, tuned_stress, gran_stress, halves):
-        stress.append(f"| {name} | {m1:.3f} +- {e1:.3f} | {mt:.3f} +- {et:.3f} | {m2:.3f} +- {e2:.3f} | "
-                      f"{h1:.3f} / {h2:.3f} |")
+              f"| hard/overlap, sweeps {CONVERGED_SWEEPS} | gran/hooke | gran/hooke, halves of its window |",
+              "|---|---|---|---|---|---|"]
+    for name, (m1, e1), (mt, et), (mc, ec), (m2, e2), (h1, h2) in zip(NAMES, hard_stress, tuned_stress, conv_stress,
+                                                                      gran_stress, halves):
+        stress.append(f"| {name} | {m1:.3f} +- {e1:.3f} | {mt:.3f} +- {et:.3f} | {mc:.3f} +- {ec:.3f} | "
+                      f"{m2:.3f} +- {e2:.3f} | {h1:.3f} / {h2:.3f} |")
     targets = [f"- 100-strain run under 10 s on one core: {'met' if hard_wall < 10 else 'MISSED'} "
                f"({hard_wall:.2f} s median; the paper needed about 3 CPU hours on a MIPS R8000)",
                f"- at least 30 x faster per unit strain than gran/hooke in its steady state: "
                f"{'met' if best >= 30 else 'MISSED'} ({per_strain_gran / per_strain_hard:.1f} x with the deck's "
                f"defaults, {per_strain_gran / per_strain_tuned:.1f} x with fix neighbor/shear; the two hard runs' "
-               f"paired ratio {paired:.2f})"]
+               f"paired ratio {paired:.2f})",
+               f"- the same with every step's solve converged (sweeps {CONVERGED_SWEEPS}): "
+               f"{'met' if per_strain_gran / per_strain_conv >= 30 else 'MISSED'} "
+               f"({per_strain_gran / per_strain_conv:.1f} x; paired against the deck's defaults "
+               f"{paired_conv:.2f} of their time)"]
     report = "\n".join(rows + ["", params, "", *stress, "",
                                f"Hard-disk stresses over strain 20-{a.strain:g}; soft-sphere stresses over its "
                                f"{a.gran_strain:g} timed strain units (4 blocks), after {a.gran_warmup:g} untimed "

@@ -123,6 +123,29 @@ bool ContactSolver::network_pushed(const double *const *v, const double *dv, dou
   return any;
 }
 
+bool ContactSolver::left_pushed(const double *const *v, const double *dv, double threshold, int &i, int &j,
+                                double &speed) const
+{
+  speed = 0.0;
+  i = j = -1;
+  // (one slot per pair of the step, as activate() reads it)
+  auto look = [&](int s) {
+    const Watch &w = slots_[s];
+    const double g = relative_normal(w.i, w.j, w.n, v, dv);
+    if (g < -std::max(threshold, w.allow) && -g > speed) {
+      speed = -g;
+      i = w.i;
+      j = w.j;
+    }
+    return true;
+  };
+  if (!skip_unmoved_ || !looked_ || !adjacency_built_)
+    for (int s = 0; s < static_cast<int>(slots_.size()); ++s) look(s);
+  else
+    for_moved_slots(look);
+  return i >= 0;
+}
+
 void ContactSolver::build_adjacency()
 {
   int particles = 0;

@@ -99,6 +99,13 @@ class ContactSolver {
   // network_pushed() first and pass its result, or'ed over all ranks, as whole_network.
   // Returns how many were added; the caller then solves again.
   bool network_pushed(const double *const *v, const double *dv, double threshold) const;
+  // Whether activate() would bring a pair into a new phase (one approaching faster than the
+  // threshold, or than its 'allow'), without doing it: the check of a step whose budget of
+  // sweeps ran out just as a phase converged, so that a cascade cut short is reported, not
+  // taken as complete. Of those pairs, the one approaching fastest: its particles in i and j
+  // and its approach speed (-g > 0) in 'speed'. Looks where activate() would look.
+  bool left_pushed(const double *const *v, const double *dv, double threshold, int &i, int &j,
+                   double &speed) const;
   int activate(const double *const *v, const double *dv, double threshold, bool whole_network = false);
 
   // Optional (off by default): network_pushed() and activate() look only at the pairs with

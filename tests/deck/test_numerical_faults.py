@@ -1,7 +1,8 @@
 """Numerical faults are reported by atom and step, never passed on as silent garbage:
 a non-finite position or velocity and lost atoms stop the run with an ERROR naming the
 atoms; a pair overlapping beyond 'maxoverlap' and a contact solve that runs out of sweeps
-give WARNINGs naming the atoms and the step (at most 10 of a kind per run); a tolerance
+(in a phase, or with a phase's pushes left unanswered) give WARNINGs naming the atoms and the
+step (at most 10 of a kind per run); a tolerance
 below the rounding of the velocities does not count steps as unconverged. 1 and 2 ranks."""
 import os
 import re
@@ -151,6 +152,33 @@ for np_ in (1, 2):
             max(sweeps) < 1000,
             f"tolerance 1e-10 on a turning binder cluster ({np_} rank(s)): {unconverged:.0f} unconverged steps of "
             f"{len(rows) - 1}, at most {max(sweeps) if sweeps else -1:.0f} sweeps in a step (budget 100000)")
+
+# 3c. a cascade cut short by the budget: disk 1 strikes disk 2 (closing at 1, e = 0.5), which
+# rests pressed on disk 3. Each phase here is an isolated pair, met exactly by one sweep:
+# 1-2 leaves disk 1 at 0.25 and disk 2 at 0.75, pushed into disk 3; 2-3 leaves disk 2 at
+# 0.1875, and disk 1 catches it up at 0.0625; and so on. With 'sweeps 1' the budget is gone
+# after the first phase, with 'sweeps 2' after the second: the step counts as unconverged
+# and the warning names the pair left approaching, at exactly those speeds (the step's
+# fastest approach is 1). With the default budget the cascade runs to its end.
+line = "create_atoms 1 single 4.02 5.0 0.0\ncreate_atoms 1 single 5.0 5.0 0.0\n" \
+       "create_atoms 1 single 5.99 5.0 0.0\ngroup a id 1\nvelocity a set 1.0 0.0 0.0"
+counted5 = "compute coll all pair hard/overlap\nthermo_style custom step c_coll[5]\nthermo_modify norm no\nthermo 1"
+for np_ in (1, 2):
+    for budget, left in ((1, ({"2", "3"}, 0.75)), (2, ({"1", "2"}, 0.0625)), (100, None)):
+        rc, out, crashed = run(box_deck(line, style=f"sweeps {budget}", extra=counted5, run_="run 0"), np_)
+        cut = re.findall(r"WARNING: Pair style hard/overlap: contact solve cut short on step (\d+): its (\d+) "
+                         r"sweeps ran out with atoms (\d+) and (\d+) still approaching at ([0-9.eE+-]+) of the "
+                         r"step's fastest approach", out)
+        rows = [r.split() for r in out.splitlines() if re.match(r"\s+0\s+\S+\s*$", r)]
+        unconverged = float(rows[-1][1]) if rows else -1
+        if left:
+            ok = rc == 0 and not crashed and len(cut) == 1 and cut[0][:2] == ("0", str(budget)) and \
+                set(cut[0][2:4]) == left[0] and abs(float(cut[0][4]) - left[1]) < 1e-6 and unconverged == 1
+        else:
+            ok = rc == 0 and not crashed and not cut and "not converged" not in out and unconverged == 0
+        c.check(ok, f"a struck disk pressed on a third, sweeps {budget} ({np_} rank(s)): "
+                f"{cut if cut else 'no cut-short warning'}, {unconverged:.0f} unconverged steps (expected "
+                f"{f'atoms {sorted(left[0])} at {left[1]}, 1' if left else 'none, 0'})")
 
 # 4. an atom that leaves through a fixed boundary: the error names it and the step
 fast = "create_atoms 1 single 2.0 2.0 0.0\ncreate_atoms 1 single 5.0 5.0 0.0\n" \

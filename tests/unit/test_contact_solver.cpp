@@ -263,3 +263,54 @@ TEST(ContactSolver, PairShortOfContactCollidesWhenPushedToCloseItsGapWithinTheSt
   EXPECT_NEAR(v[0] + v[1] + v[2], 1.0 - 0.5, 1e-14);
   EXPECT_NEAR(v[0] * v[0] + v[1] * v[1] + v[2] * v[2], 1.0 + 0.25, 1e-13);
 }
+
+TEST(ContactSolver, LeftPushedNamesThePairANewPhaseWouldTakeWithoutTakingIt)
+{
+  // A (at 1) strikes B, which rests pressed on C (e = 0.5, unit masses): after the first
+  // phase B moves at 0.75 into C. left_pushed names B-C with that speed and adds nothing;
+  // activate() then takes the pair as it would have; after the whole cascade none is left.
+  // The same with and without looking only at the moved pairs, and a candidate short of
+  // contact whose allowed approach (2) exceeds the push is not named.
+  for (const bool skip : {false, true})
+    for (const double allow : {0.0, 2.0}) {
+      std::vector<double> v = {1.0, 0, 0, 0, 0, 0, 0, 0, 0};
+      const double n[3] = {-1.0, 0.0, 0.0};
+      const double dv_ab[3] = {1.0, 0.0, 0.0};
+      ContactSolver solver;
+      solver.set_skip_unmoved(skip);
+      solver.add(0, 1, n, 0.98, 0.0, dv_ab, 1.0, 1.0, 0.5);
+      solver.add_candidate(1, 2, n, 0.99, 1.0, 1.0, 0.5, false, allow);
+      std::vector<double> sums, dv(9, 0.0), inv(3, 1.0);
+      std::vector<const double *> vp = {&v[0], &v[3], &v[6]};
+      solver.coupling(3, sums);
+      solver.set_weights(sums, inv.data());
+      solver.sweep(vp.data(), dv.data(), inv.data(), 3);
+      int i = -7, j = -7;
+      double speed = -1.0;
+      const bool left = solver.left_pushed(vp.data(), dv.data(), 1e-9, i, j, speed);
+      if (allow > 0.0) {
+        EXPECT_FALSE(left);
+        EXPECT_EQ(solver.activate(vp.data(), dv.data(), 1e-9), 0);
+        continue;
+      }
+      ASSERT_TRUE(left);
+      EXPECT_EQ(i, 1);
+      EXPECT_EQ(j, 2);
+      EXPECT_NEAR(speed, 0.75, 1e-15);
+      EXPECT_EQ(solver.contacts().size(), 1u);
+      EXPECT_EQ(solver.activate(vp.data(), dv.data(), 1e-9), 1);
+      int phases = 1;
+      do {
+        solver.begin_phase();
+        solver.coupling(3, sums);
+        solver.set_weights(sums, inv.data());
+        solver.sweep(vp.data(), dv.data(), inv.data(), 3);
+        ++phases;
+      } while (solver.left_pushed(vp.data(), dv.data(), 1e-9, i, j, speed) &&
+               solver.activate(vp.data(), dv.data(), 1e-9) > 0 && phases < 200);
+      EXPECT_FALSE(solver.left_pushed(vp.data(), dv.data(), 1e-9, i, j, speed));
+      EXPECT_EQ(solver.activate(vp.data(), dv.data(), 1e-9), 0);
+      EXPECT_LT(phases, 200);
+      EXPECT_NEAR(v[0] + dv[0] + v[3] + dv[3] + v[6] + dv[6], 1.0, 1e-14);
+    }
+}
