@@ -28,4 +28,17 @@ void GhostExchange::connect(MPI_Comm world)
   owners.set_requests(ranks, wanted);
 }
 
+double GhostExchange::sum_in_rank_order(MPI_Comm world, double mine)
+{
+  int me = 0, nprocs = 1;
+  MPI_Comm_rank(world, &me);
+  MPI_Comm_size(world, &nprocs);
+  parts_.assign(nprocs, 0.0);
+  parts_[me] = mine;
+  for (int s = 0; s < owners.sources(); ++s) parts_[owners.source_rank(s)] = inbox_[s][1];
+  double total = parts_[0];
+  for (int r = 1; r < nprocs; ++r) total += parts_[r];
+  return total;
+}
+
 }    // namespace wetagg

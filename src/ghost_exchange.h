@@ -26,14 +26,26 @@ class GhostExchange {
   // collective: after owners.finish(), the requests go to the owners
   void connect(MPI_Comm world);
 
+  // Whether this rank exchanges with every other rank both ways, so that a number each
+  // rank puts on an exchange reaches every rank (true on one rank: there is no other)
+  bool complete(int nprocs) const
+  {
+    return owners.sources() == nprocs - 1 && owners.destinations() == nprocs - 1;
+  }
+
   // rows: width numbers per atom, owned and ghost; changed: the owned atoms whose rows the
-  // ghosts lack; store(ghost, row) for every ghost that copies one of them
+  // ghosts lack; store(ghost, row) for every ghost that copies one of them. With 'sum' (only
+  // where complete()): each rank's *sum travels with its rows, and *sum becomes the sum
+  // over the ranks in ascending rank order, the same number on every rank; on two ranks
+  // the one addition that a reduction over them makes (the same bits), without a reduction.
   template <class Store>
-  void exchange(MPI_Comm world, const double *rows, int width, const std::vector<int> &changed, Store store)
+  void exchange(MPI_Comm world, const double *rows, int width, const std::vector<int> &changed, Store store,
+                double *sum = nullptr)
   {
     const int nd = owners.destinations(), ns = owners.sources();
     outbox_.resize(nd);
-    for (auto &box : outbox_) box.assign(1, 0.0);    // the count, then (place, row) each
+    // the count, the carried number, then (place, row) each
+    for (auto &box : outbox_) box.assign({0.0, sum ? *sum : 0.0});
     for (const int p : changed) {
       const double *row = rows + static_cast<std::size_t>(width) * p;
       for (const int *g = owners.images_begin(p); g != owners.images_end(p); ++g) store(*g, row);
@@ -47,7 +59,7 @@ class GhostExchange {
     inbox_.resize(ns);
     requests_.resize(static_cast<std::size_t>(ns + nd));
     for (int s = 0; s < ns; ++s) {
-      inbox_[s].resize(1 + static_cast<std::size_t>(owners.wanted(s)) * (1 + width));
+      inbox_[s].resize(HEAD + static_cast<std::size_t>(owners.wanted(s)) * (1 + width));
       MPI_Irecv(inbox_[s].data(), static_cast<int>(inbox_[s].size()), MPI_DOUBLE, owners.source_rank(s), TAG,
                 world, &requests_[s]);
     }
@@ -59,14 +71,18 @@ class GhostExchange {
       const double *m = inbox_[s].data();
       const int count = static_cast<int>(m[0]);
       for (int c = 0; c < count; ++c) {
-        const double *entry = m + 1 + static_cast<std::size_t>(c) * (1 + width);
+        const double *entry = m + HEAD + static_cast<std::size_t>(c) * (1 + width);
         store(owners.ghost_at(s, static_cast<int>(entry[0])), entry + 1);
       }
     }
+    if (sum) *sum = sum_in_rank_order(world, *sum);
   }
 
  private:
   static constexpr int TAG = 20211;
+  static constexpr std::size_t HEAD = 2;    // a message's count and carried number
+  double sum_in_rank_order(MPI_Comm world, double mine);
+  std::vector<double> parts_;
   std::vector<std::vector<double>> outbox_, inbox_;
   std::vector<MPI_Request> requests_;
 };

@@ -781,10 +781,17 @@ bool PairHardOverlap::solve_contacts(int nlocal, int nall, double accept, bool p
   while (sweeps_done < max_sweeps && !met) {
     const double part = solver.apgd_gradient_step();
     // the ghosts' new increments, for the extrapolation (each rank extrapolates its ghosts'
-    // rows as their owners do) and for the residual; one exchange per iteration
-    exchange_ghosts();
-    double restart = 0.0;
-    MPI_Allreduce(&part, &restart, 1, MPI_DOUBLE, MPI_SUM, world);
+    // rows as their owners do) and for the residual; one exchange per iteration, which
+    // carries the restart sum where it reaches every rank
+    double restart = part;
+    if (ghosts && sums_travel) {
+      solver.apgd_publish();
+      exchange(COMM_INCREMENTS, &restart);
+      solver.apgd_collect();
+    } else {
+      exchange_ghosts();
+      MPI_Allreduce(&part, &restart, 1, MPI_DOUBLE, MPI_SUM, world);
+    }
     solver.apgd_advance(restart);
     ++sweeps_done;
     if (sweeps_done % 4 == 0 || sweeps_done >= max_sweeps) {
@@ -808,6 +815,11 @@ void PairHardOverlap::find_owners(int nlocal, int nall)
   direct.owners.finish();
   if (!direct_images) direct.connect(world);
   for (int i = 0; i < nlocal; ++i) shared[i] = direct.owners.copied(i) ? 1 : 0;
+  // (a global decision: every rank must exchange at the same points)
+  const int complete_local = !direct_images && direct.complete(comm->nprocs) ? 1 : 0;
+  int complete = 0;
+  MPI_Allreduce(&complete_local, &complete, 1, MPI_INT, MPI_MIN, world);
+  sums_travel = complete != 0;
 }
 
 // The atoms of the phase about to be solved, marked in 'listed' (the rows an exchange on
@@ -841,7 +853,7 @@ void PairHardOverlap::list_phase_atoms(int nlocal)
 // several ranks: the rows of the phase's owned atoms that ghosts copy, straight to the ranks
 // holding those ghosts (ghost_exchange.h). Either way a ghost whose increments change is
 // marked as moved: its pairs here may have been pushed.
-void PairHardOverlap::exchange(decltype(comm_mode) mode)
+void PairHardOverlap::exchange(decltype(comm_mode) mode, double *sum)
 {
   comm_mode = mode;
   double *rows = exchanged_rows();
@@ -852,7 +864,7 @@ void PairHardOverlap::exchange(decltype(comm_mode) mode)
       solver.mark_moved(g);
     std::copy_n(row, width, dst);
   };
-  if (!direct_images) return direct.exchange(world, rows, width, phase_sent, take);
+  if (!direct_images) return direct.exchange(world, rows, width, phase_sent, take, sum);
   auto row_of = [&](int p) { return rows + static_cast<std::size_t>(width) * p; };
   for (const int g : phase_ghosts) take(g, row_of(direct.owners.owner_index(g)));
   if (mode != COMM_INCREMENTS) return;

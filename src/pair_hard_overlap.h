@@ -112,13 +112,17 @@ class PairHardOverlap : public Pair {
   // holding those ghosts (ghost_exchange.h)
   bool direct_images = false;       // one rank
   wetagg::GhostExchange direct;
+  // several ranks, each exchanging with every other both ways (two ranks, always): the
+  // iterations' restart sum travels with their exchange of increments instead of taking a
+  // reduction of its own (the same sum, see GhostExchange::exchange)
+  bool sums_travel = false;
   std::vector<int> phase_ghosts;    // one rank: the ghosts in the phase's pairs
   std::vector<int> phase_imaged;    // one rank: the phase's owned particles that have images
   std::vector<int> phase_sent;      // several ranks: the phase's owned particles ghosts copy
   wetagg::StampMarks listed;        // list_phase_atoms(): the atoms of the current phase
   void find_owners(int nlocal, int nall);
   void list_phase_atoms(int nlocal);
-  void exchange(decltype(comm_mode) mode);
+  void exchange(decltype(comm_mode) mode, double *sum = nullptr);
   double *exchanged_rows();
   int exchanged_width() const;
   wetagg::OverlapStats last_step;
