@@ -1,5 +1,6 @@
 """The example decks (Table 2's agglomerate, Table 1's sheared disks) give the same first
-50 steps on 1, 2 and 4 ranks, with the processor grid cut through the agglomerate
+50 steps on 1, 2 and 4 ranks, with the decks' own processor grid (1 by 2 on two ranks:
+px 1, the cut across y through the agglomerate at every tilt) and the cuts set otherwise
 (processors 2 1 1 and 1 2 1), and with static and dynamic load balancing that moves the cuts
 and migrates atoms during the run.
 
@@ -109,6 +110,10 @@ for deck_name, path, stop, variables, probes in DECKS:
     c.check(moved > 1e-3, f"{deck_name}: the atoms moved ({moved:.3f}), so the comparison has teeth")
     for name, nprocs, grid, balance in CASES:
         out, wd = run_ok(cut_deck(path, stop, grid, balance, probes), variables=variables, nprocs=nprocs)
+        if not grid:
+            # the decks' own grid cuts across y only (px 1), through the recentred agglomerate
+            grids = re.findall(r"(\d+ by \d+ by \d+) MPI processor grid", out)
+            c.check(grids == ["1 by 2 by 1"], f"{deck_name}, {name}: the deck's default grid is 1 by 2 by 1 ({grids})")
         if balance.startswith("balance"):
             m = re.search(r"initial/final imbalance factor\s*=\s*(\S+)\s+(\S+)", out)
             # shift balances the agglomerate's uneven load (the uniform Table 1 lattice is

@@ -2,8 +2,9 @@
 """Long-run statistics on 1 and 2 ranks (outside CI, about 5 minutes on 2 cores): the
 Table 2 case with the paper's drag at St_def 0.18 and with breaking bridges at St_def 0.043
 (rupture 0.3 d, where the agglomerate flows and elongates), 3 seeds each, 20 strain units,
-on 1 rank and on 2 ranks with the processor boundary through the agglomerate (processors
-2 1 1). The first 50 steps agree to round-off (tests/deck/test_rank_invariance.py); over a
+on 1 rank and on 2 ranks with the processor boundary through the agglomerate (the deck's
+default grid on 2 ranks, 1 by 2: the cut at y = L/2 passes through the recentred
+agglomerate at every step). The first 50 steps agree to round-off (tests/deck/test_rank_invariance.py); over a
 long run the trajectories may part (a touching pair's collision is decided by the last
 bit of its distance, doc/validation.md "Decomposition"), so what must agree is the
 statistics: asserted, for E, the gyration aspect ratio and the rotations at strain 10 and
@@ -30,9 +31,6 @@ CASES = {"drag St 0.18": {"St": 0.18}, "bridges St 0.043": {"St": 0.043, "binder
 def run_case(label, variables, seed, nprocs, strain):
     with open(os.path.join(SOURCE, "examples", "agglomerate", "in.agglomerate")) as fh:
         deck = fh.read()
-    if nprocs > 1:
-        deck = deck.replace("dimension      2\n", "dimension      2\nprocessors     2 1 1\n", 1)
-        assert "processors     2 1 1" in deck
     tag = f"ranks_{label.replace(' ', '_')}_s{seed}_np{nprocs}"
     wd = os.path.join(os.getcwd(), tag)
     os.makedirs(wd, exist_ok=True)
