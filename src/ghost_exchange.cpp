@@ -4,17 +4,16 @@ namespace wetagg {
 
 void GhostExchange::connect(MPI_Comm world)
 {
-  int me = 0, nprocs = 1;
-  MPI_Comm_rank(world, &me);
-  MPI_Comm_size(world, &nprocs);
+  MPI_Comm_rank(world, &me_);
+  MPI_Comm_size(world, &nprocs_);
   // how many atoms each rank wants from each: one all-to-all of counts
-  std::vector<int> want(nprocs, 0), asked(nprocs, 0);
+  std::vector<int> want(nprocs_, 0), asked(nprocs_, 0);
   for (int s = 0; s < owners.sources(); ++s) want[owners.source_rank(s)] = owners.wanted(s);
   MPI_Alltoall(want.data(), 1, MPI_INT, asked.data(), 1, MPI_INT, world);
   std::vector<int> ranks;
   std::vector<std::vector<int>> wanted;
-  for (int r = 0; r < nprocs; ++r)
-    if (asked[r] > 0 && r != me) {
+  for (int r = 0; r < nprocs_; ++r)
+    if (asked[r] > 0 && r != me_) {
       ranks.push_back(r);
       wanted.emplace_back(asked[r]);
     }
@@ -28,16 +27,13 @@ void GhostExchange::connect(MPI_Comm world)
   owners.set_requests(ranks, wanted);
 }
 
-double GhostExchange::sum_in_rank_order(MPI_Comm world, double mine)
+double GhostExchange::sum_in_rank_order(double mine)
 {
-  int me = 0, nprocs = 1;
-  MPI_Comm_rank(world, &me);
-  MPI_Comm_size(world, &nprocs);
-  parts_.assign(nprocs, 0.0);
-  parts_[me] = mine;
+  parts_.assign(nprocs_, 0.0);
+  parts_[me_] = mine;
   for (int s = 0; s < owners.sources(); ++s) parts_[owners.source_rank(s)] = inbox_[s][1];
   double total = parts_[0];
-  for (int r = 1; r < nprocs; ++r) total += parts_[r];
+  for (int r = 1; r < nprocs_; ++r) total += parts_[r];
   return total;
 }
 

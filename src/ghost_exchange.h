@@ -27,10 +27,10 @@ class GhostExchange {
   void connect(MPI_Comm world);
 
   // Whether this rank exchanges with every other rank both ways, so that a number each
-  // rank puts on an exchange reaches every rank (true on one rank: there is no other)
-  bool complete(int nprocs) const
+  // rank puts on an exchange reaches every rank (after connect())
+  bool complete() const
   {
-    return owners.sources() == nprocs - 1 && owners.destinations() == nprocs - 1;
+    return owners.sources() == nprocs_ - 1 && owners.destinations() == nprocs_ - 1;
   }
 
   // rows: width numbers per atom, owned and ghost; changed: the owned atoms whose rows the
@@ -75,13 +75,14 @@ class GhostExchange {
         store(owners.ghost_at(s, static_cast<int>(entry[0])), entry + 1);
       }
     }
-    if (sum) *sum = sum_in_rank_order(world, *sum);
+    if (sum) *sum = sum_in_rank_order(*sum);
   }
 
  private:
   static constexpr int TAG = 20211;
   static constexpr std::size_t HEAD = 2;    // a message's count and carried number
-  double sum_in_rank_order(MPI_Comm world, double mine);
+  double sum_in_rank_order(double mine);
+  int me_ = 0, nprocs_ = 1;    // this rank and the rank count, as connect() found them
   std::vector<double> parts_;
   std::vector<std::vector<double>> outbox_, inbox_;
   std::vector<MPI_Request> requests_;

@@ -764,11 +764,12 @@ bool PairHardOverlap::solve_contacts(int nlocal, int nall, double accept, bool p
 
   // (while the iterations run they work on the solver's copies of their particles' rows:
   // the owned ones go to dv before an exchange sends them, and the ghosts' come back after
-  // it; before and after the iterations both calls do nothing)
-  auto exchange_ghosts = [&]() {
+  // it; before and after the iterations both calls do nothing). With 'sum', the exchange
+  // carries it (see sums_travel).
+  auto exchange_ghosts = [&](double *sum = nullptr) {
     if (!ghosts) return;
     solver.apgd_publish();
-    exchange(COMM_INCREMENTS);
+    exchange(COMM_INCREMENTS, sum);
     solver.apgd_collect();
   };
   exchange_ghosts();
@@ -784,14 +785,9 @@ bool PairHardOverlap::solve_contacts(int nlocal, int nall, double accept, bool p
     // rows as their owners do) and for the residual; one exchange per iteration, which
     // carries the restart sum where it reaches every rank
     double restart = part;
-    if (ghosts && sums_travel) {
-      solver.apgd_publish();
-      exchange(COMM_INCREMENTS, &restart);
-      solver.apgd_collect();
-    } else {
-      exchange_ghosts();
-      MPI_Allreduce(&part, &restart, 1, MPI_DOUBLE, MPI_SUM, world);
-    }
+    const bool carried = ghosts && sums_travel;
+    exchange_ghosts(carried ? &restart : nullptr);
+    if (!carried) MPI_Allreduce(&part, &restart, 1, MPI_DOUBLE, MPI_SUM, world);
     solver.apgd_advance(restart);
     ++sweeps_done;
     if (sweeps_done % 4 == 0 || sweeps_done >= max_sweeps) {
@@ -816,7 +812,7 @@ void PairHardOverlap::find_owners(int nlocal, int nall)
   if (!direct_images) direct.connect(world);
   for (int i = 0; i < nlocal; ++i) shared[i] = direct.owners.copied(i) ? 1 : 0;
   // (a global decision: every rank must exchange at the same points)
-  const int complete_local = !direct_images && direct.complete(comm->nprocs) ? 1 : 0;
+  const int complete_local = !direct_images && direct.complete() ? 1 : 0;
   int complete = 0;
   MPI_Allreduce(&complete_local, &complete, 1, MPI_INT, MPI_MIN, world);
   sums_travel = complete != 0;

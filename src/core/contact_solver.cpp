@@ -107,19 +107,14 @@ bool ContactSolver::network_pushed(const double *const *v, const double *dv, dou
 {
   // the network pairs that the last look left unpushed and whose particles have not moved
   // since cannot be pushed now (see set_skip_unmoved)
-  auto pushed = [&](const Watch &w) {
-    return w.network && relative_normal(w.i, w.j, w.n, v, dv) < -threshold;
-  };
-  if (!skip_unmoved_ || !looked_ || !adjacency_built_) {
-    for (const int s : network_slots_)
-      if (pushed(slots_[s])) return true;
-    return false;
-  }
   bool any = false;
-  for_moved_slots([&](int s) {
-    any = any || pushed(slots_[s]);
-    return !any;
-  });
+  for_slots_to_look(
+      [&](int s) {
+        const Watch &w = slots_[s];
+        any = w.network && relative_normal(w.i, w.j, w.n, v, dv) < -threshold;
+        return !any;
+      },
+      &network_slots_);
   return any;
 }
 
@@ -128,21 +123,16 @@ bool ContactSolver::left_pushed(const double *const *v, const double *dv, double
 {
   speed = 0.0;
   i = j = -1;
-  // (one slot per pair of the step, as activate() reads it)
-  auto look = [&](int s) {
+  for_slots_to_look([&](int s) {
     const Watch &w = slots_[s];
     const double g = relative_normal(w.i, w.j, w.n, v, dv);
-    if (g < -std::max(threshold, w.allow) && -g > speed) {
+    if (pushed_beyond(w, g, threshold) && -g > speed) {
       speed = -g;
       i = w.i;
       j = w.j;
     }
     return true;
-  };
-  if (!skip_unmoved_ || !looked_ || !adjacency_built_)
-    for (int s = 0; s < static_cast<int>(slots_.size()); ++s) look(s);
-  else
-    for_moved_slots(look);
+  });
   return i >= 0;
 }
 
@@ -178,7 +168,7 @@ int ContactSolver::activate(const double *const *v, const double *dv, double thr
   auto consider = [&](int s) {
     const Watch &w = slots_[s];
     const double g = relative_normal(w.i, w.j, w.n, v, dv);
-    if (!((whole_network && w.network) || g < -std::max(threshold, w.allow))) return;
+    if (!((whole_network && w.network) || pushed_beyond(w, g, threshold))) return;
     // (push_back copies a record of contacts_ itself correctly, also where it reallocates)
     if (!w.waiting) contacts_[w.entry].later = true;
     contacts_.push_back(w.waiting ? candidates_[w.entry] : contacts_[w.entry]);

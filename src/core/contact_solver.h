@@ -31,6 +31,7 @@
 #ifndef WETAGG_CORE_CONTACT_SOLVER_H
 #define WETAGG_CORE_CONTACT_SOLVER_H
 
+#include <algorithm>
 #include <vector>
 
 namespace wetagg {
@@ -286,6 +287,22 @@ class ContactSolver {
       if (p < particles)
         for (int a = adjacency_start_[p]; a < adjacency_start_[p + 1]; ++a)
           if (!f(adjacency_[a])) return;
+  }
+  // calls f(slot) for the slots a look between phases must see, until f returns false: those
+  // of the moved particles where the unmoved may be skipped (see set_skip_unmoved), else each
+  // of 'every' (slot indices), or every slot if that is null
+  template <class F> void for_slots_to_look(F f, const std::vector<int> *every = nullptr) const
+  {
+    if (skip_unmoved_ && looked_ && adjacency_built_) return for_moved_slots(f);
+    const int n = every ? static_cast<int>(every->size()) : static_cast<int>(slots_.size());
+    for (int q = 0; q < n; ++q)
+      if (!f(every ? (*every)[q] : q)) return;
+  }
+  // a pair approaching beyond the threshold, or beyond its own 'allow' (a candidate short of
+  // contact): activate() takes it into the next phase
+  static bool pushed_beyond(const Watch &w, double g, double threshold)
+  {
+    return g < -std::max(threshold, w.allow);
   }
   bool adjacency_built_ = false;
   std::vector<int> adjacency_start_, adjacency_;
