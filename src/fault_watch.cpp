@@ -14,11 +14,6 @@
 
 using namespace LAMMPS_NS;
 
-void FaultWatch::start_run()
-{
-  overlap_warnings = solve_warnings = 0;
-}
-
 void FaultWatch::check_atoms(const char *style)
 {
   const int nlocal = atom->nlocal;
@@ -123,16 +118,16 @@ void FaultWatch::end_step(const char *style, double max_overlap, bool converged,
         error->warning(FLERR, "Pair style {}: atoms {} and {} overlap by {:.4g} of their contact "
                        "distance at ({:.6g}, {:.6g}, {:.6g}) on step {} (maxoverlap {}){}", style, ids[0],
                        ids[1], value, at[0], at[1], at[2], update->ntimestep, max_overlap,
-                       overlap_warnings == WARN_LIMIT ? "; further such warnings of this run "
-                       "are only counted (compute pair hard/overlap, element 6)" : "");
+                       overlap_warnings == WARN_LIMIT ? "; further such warnings, in this run and later "
+                       "ones, are only counted (compute pair hard/overlap, element 6)" : "");
     }
   }
   if (!converged) {
     if (solve_warnings < WARN_LIMIT) {
       largest(worst, worst_pair, 3, value, ids);
       ++solve_warnings;
-      const char *more = solve_warnings == WARN_LIMIT ? "; further such warnings of this run are "
-                                                        "only counted (compute pair hard/overlap, element 5)" : "";
+      const char *more = solve_warnings == WARN_LIMIT ? "; further such warnings, in this run and later "
+                                                        "ones, are only counted (compute pair hard/overlap, element 5)" : "";
       const double relative = fastest > 0.0 ? value / fastest : value;
       if (comm->me == 0 && ids[2])
         error->warning(FLERR, "Pair style {}: contact solve cut short on step {}: its {} sweeps ran "

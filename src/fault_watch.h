@@ -5,9 +5,11 @@
    atoms are errors (what follows them is garbage); a pair overlapping beyond a set
    fraction of its contact distance, and a step whose contact solve ran out of sweeps, are
    warnings (the run may recover, and the counts stay in compute pair's outputs). Each
-   warning names the atoms and the step; after WARN_LIMIT warnings of a kind in one run the
-   rest are suppressed (steps with a deep overlap and unconverged steps stay counted in
-   compute pair's outputs).
+   warning names the atoms and the step; after WARN_LIMIT warnings of a kind the rest are
+   suppressed (steps with a deep overlap and unconverged steps stay counted in compute
+   pair's outputs). The limit holds since the pair style was defined, not per run: decks
+   that run a long simulation as many short runs (one strain unit each) would otherwise
+   print WARN_LIMIT warnings for every one of them.
 ------------------------------------------------------------------------- */
 
 #ifndef WETAGG_FAULT_WATCH_H
@@ -23,7 +25,6 @@ class FaultWatch : protected Pointers {
   static constexpr int WARN_LIMIT = 10;
   explicit FaultWatch(LAMMPS *lmp) : Pointers(lmp) {}
 
-  void start_run();    // warning counts start again
   // Errors (on every rank) if an owned atom has a non-finite position or velocity, or if
   // atoms were lost while LAMMPS is told to care (thermo_modify lost error or warn).
   void check_atoms(const char *style);

@@ -239,7 +239,6 @@ void PairHardOverlap::coeff_from_file(int narg, char **arg)
 void PairHardOverlap::init_style()
 {
   wetagg::keep_output_line_buffered(lmp);    // a log opened since the load too
-  faults.start_run();
   if (!atom->radius_flag || !atom->rmass_flag)
     error->all(FLERR, "Pair style hard/overlap requires per-atom diameter and mass "
                "(atom_style sphere); atom style {} has none", atom->atom_style);

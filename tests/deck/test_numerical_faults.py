@@ -2,7 +2,7 @@
 a non-finite position or velocity and lost atoms stop the run with an ERROR naming the
 atoms; a pair overlapping beyond 'maxoverlap' and a contact solve that runs out of sweeps
 (in a phase, or with a phase's pushes left unanswered) give WARNINGs naming the atoms and the
-step (at most 10 of a kind per run); a tolerance
+step (at most 10 of a kind since the pair style was defined, over all runs); a tolerance
 below the rounding of the velocities does not count steps as unconverged. 1 and 2 ranks."""
 import os
 import re
@@ -122,6 +122,28 @@ run 40""")
             f"sweeps 2 on a touching lattice ({np_} rank(s)): {len(w)} warnings naming pairs "
             f"(first: step {w[0][0] if w else '?'}, atoms {w[0][1] if w else '?'} and "
             f"{w[0][2] if w else '?'}), {unconverged:.0f} unconverged steps counted")
+
+# 3a. the same in runs of 10 steps, as the decks run long simulations (a strain unit per
+# run): the 10 warnings hold since the pair style was defined, not per run, so the four
+# runs print 10 in all (before, up to 10 each), while compute pair counts every step
+for np_ in (1, 2):
+    deck = gas_deck(nx=16, ny=16, spacing=1.0, e="0.9", run="""pair_style hard/overlap sweeps 2
+pair_coeff * * 0.9
+compute coll all pair hard/overlap
+thermo_style custom step c_coll[5]
+thermo_modify norm no
+run 10
+run 10
+run 10
+run 10""")
+    rc, out, crashed = run(deck, np_)
+    w = re.findall(r"WARNING: Pair style hard/overlap: contact solve not converged on step (\d+)", out)
+    steps = [row for row in out.splitlines() if re.match(r"\s+40\s", row)]
+    unconverged = float(steps[-1].split()[1]) if steps else -1
+    c.check(rc == 0 and not crashed and unconverged > 10 and len(w) == 10 and
+            "further such warnings, in this run and later ones, are only counted" in out,
+            f"sweeps 2 in four runs of 10 steps ({np_} rank(s)): {len(w)} warnings in all (expected 10), "
+            f"{unconverged:.0f} unconverged steps counted")
 
 # 3b. a tolerance below the rounding of the velocities: a slowly turning cluster held by a
 # binder (nearly rigid, so the step's fastest approach is tiny) at tolerance 1e-10. The
