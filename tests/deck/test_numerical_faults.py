@@ -105,14 +105,18 @@ run 5
 
 # 3. a dense cluster with a budget of 2 sweeps: warnings name the step, the sweeps and a pair,
 # at most 10 of them, and the count of unconverged steps keeps going in compute pair
-for np_ in (1, 2):
-    deck = gas_deck(nx=16, ny=16, spacing=1.0, e="0.9", run="""pair_style hard/overlap sweeps 2
+def two_sweeps(runs):
+    """A touching 16 x 16 lattice solved with 2 sweeps a step, 40 steps in the given runs."""
+    return gas_deck(nx=16, ny=16, spacing=1.0, e="0.9", run="""pair_style hard/overlap sweeps 2
 pair_coeff * * 0.9
 compute coll all pair hard/overlap
 thermo_style custom step c_coll[5]
 thermo_modify norm no
-run 40""")
-    rc, out, crashed = run(deck, np_)
+""" + "\n".join(f"run {n}" for n in runs))
+
+
+for np_ in (1, 2):
+    rc, out, crashed = run(two_sweeps([40]), np_)
     w = re.findall(r"WARNING: Pair style hard/overlap: contact solve not converged on step (\d+) after 2 "
                    r"sweeps: atoms (\d+) and (\d+) miss their target by ([0-9.eE+-]+)", out)
     steps = [row for row in out.splitlines() if re.match(r"\s+40\s", row)]
@@ -127,16 +131,7 @@ run 40""")
 # run): the 10 warnings hold since the pair style was defined, not per run, so the four
 # runs print 10 in all (before, up to 10 each), while compute pair counts every step
 for np_ in (1, 2):
-    deck = gas_deck(nx=16, ny=16, spacing=1.0, e="0.9", run="""pair_style hard/overlap sweeps 2
-pair_coeff * * 0.9
-compute coll all pair hard/overlap
-thermo_style custom step c_coll[5]
-thermo_modify norm no
-run 10
-run 10
-run 10
-run 10""")
-    rc, out, crashed = run(deck, np_)
+    rc, out, crashed = run(two_sweeps([10, 10, 10, 10]), np_)
     w = re.findall(r"WARNING: Pair style hard/overlap: contact solve not converged on step (\d+)", out)
     steps = [row for row in out.splitlines() if re.match(r"\s+40\s", row)]
     unconverged = float(steps[-1].split()[1]) if steps else -1
