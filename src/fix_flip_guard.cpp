@@ -109,11 +109,18 @@ void FixFlipGuard::setup_pre_exchange()
   if (comm->nprocs >= 3) put_in_fixed_order();
   if (update->nsteps == 0) return;
   const double dt = update->dt;
-  const double *r = domain->h_rate;
-  const bool sheared = domain->triclinic && domain->deform_vremap &&
-      (r[0] != 0.0 || r[1] != 0.0 || r[2] != 0.0 || r[3] != 0.0 || r[4] != 0.0 || r[5] != 0.0);
+  const bool sheared = sheared_box();
   if (sheared && last_dt > 0.0 && dt != last_dt) follow_image_lag(dt - last_dt);
   last_dt = sheared ? dt : 0.0;
+}
+
+// A deforming triclinic box whose crossings change velocities ('remap v'), at fix deform's
+// rate of this run (set at its init; none in a run of no steps)
+bool FixFlipGuard::sheared_box() const
+{
+  const double *r = domain->h_rate;
+  return domain->triclinic && domain->deform_vremap &&
+      (r[0] != 0.0 || r[1] != 0.0 || r[2] != 0.0 || r[3] != 0.0 || r[4] != 0.0 || r[5] != 0.0);
 }
 
 // The images lag by H_rate dt (H_rate: the box matrix's rate, Voigt order in h_rate);
@@ -200,21 +207,22 @@ void FixFlipGuard::end_of_step()
   flip_due = tilt_past_half();
 }
 
-// moves atom i by one box vector along dim (1 = y, 2 = z) with the Lees-Edwards
-// velocity change, exactly as the periodic remap of a rebuild does
-void FixFlipGuard::cross(int i, int dim, int direction)
+// moves atom i by one box vector along dim (0 = x, 1 = y, 2 = z) with the Lees-Edwards
+// velocity change, exactly as the periodic remap of a rebuild does; with 'lag' > 0 by the
+// box vector as it was that long before (the vector less lag times its rate)
+void FixFlipGuard::cross(int i, int dim, int direction, double lag)
 {
   double *x = atom->x[i], *v = atom->v[i];
   const double *h = domain->h, *h_rate = domain->h_rate;
-  // box vectors b = (xy, ly, 0), c = (xz, yz, lz); their rates likewise
-  const double vec[2][3] = {{h[5], h[1], 0.0}, {h[4], h[3], h[2]}};
-  const double rate[2][3] = {{h_rate[5], h_rate[1], 0.0}, {h_rate[4], h_rate[3], h_rate[2]}};
+  // box vectors a = (lx, 0, 0), b = (xy, ly, 0), c = (xz, yz, lz); their rates likewise
+  const double vec[3][3] = {{h[0], 0.0, 0.0}, {h[5], h[1], 0.0}, {h[4], h[3], h[2]}};
+  const double rate[3][3] = {{h_rate[0], 0.0, 0.0}, {h_rate[5], h_rate[1], 0.0}, {h_rate[4], h_rate[3], h_rate[2]}};
   for (int k = 0; k < 3; ++k) {
-    x[k] += direction * vec[dim - 1][k];
-    v[k] += direction * rate[dim - 1][k];
+    x[k] += direction * (vec[dim][k] - lag * rate[dim][k]);
+    v[k] += direction * rate[dim][k];
   }
   imageint &image = atom->image[i];
-  const int shift = dim == 1 ? IMGBITS : IMG2BITS;
+  const int shift = dim == 0 ? 0 : dim == 1 ? IMGBITS : IMG2BITS;
   imageint idim = (image >> shift) & IMGMASK;
   const imageint others = image ^ (idim << shift);
   idim = (idim - direction) & IMGMASK;    // moved up one box: image count down
@@ -222,26 +230,45 @@ void FixFlipGuard::cross(int i, int dim, int direction)
   ++ncrossed;
 }
 
-void FixFlipGuard::post_integrate()
+// Each atom of the deformed group that lies outside the box, moved back in across the
+// periodic boundaries of the dimensions from 'lowest' up, z first (crossing in z also
+// shifts y, and crossing in y x), with the images' lag (see cross)
+void FixFlipGuard::put_back_in(int lowest, double lag)
 {
-  if (!flip_due) return;
   const int *mask = atom->mask;
   const int nlocal = atom->nlocal;
   double **x = atom->x;
+  const bool periodic[3] = {domain->xperiodic != 0, domain->yperiodic != 0,
+                            domain->dimension == 3 && domain->zperiodic};
   double lamda[3];
   for (int i = 0; i < nlocal; ++i) {
     if (!(mask[i] & domain->deform_groupbit)) continue;
-    for (int dim = 2; dim >= 1; --dim) {    // z first: crossing in z also shifts y
-      if (dim == 2 && (domain->dimension == 2 || !domain->zperiodic)) continue;
-      if (dim == 1 && !domain->yperiodic) continue;
+    for (int dim = 2; dim >= lowest; --dim) {
+      if (!periodic[dim]) continue;
       domain->x2lamda(x[i], lamda);
       if (lamda[dim] < 0.0)
-        cross(i, dim, 1);
+        cross(i, dim, 1, lag);
       else if (lamda[dim] >= 1.0)
-        cross(i, dim, -1);
+        cross(i, dim, -1, lag);
     }
   }
+}
+
+void FixFlipGuard::post_integrate()
+{
+  if (!flip_due) return;
+  // (the box is still that of the step before, as in the rebuild's remap: no lag)
+  put_back_in(1, 0.0);
   // a flip rebuilds the lists on this step anyway; make sure of it (on every rank: the
   // decision to rebuild must be the same everywhere, and flip_due is)
   next_reneighbor = update->ntimestep;
+}
+
+// The box is now that of the run's last step, a step ahead of the images the atoms have
+// been meeting: the atoms outside it cross with that step's lag (see the header). Not after
+// a run of no steps (fix deform then reports no rate, and nothing moved) or a minimization.
+void FixFlipGuard::post_run()
+{
+  if (update->whichflag != 1 || update->nsteps == 0 || !sheared_box()) return;
+  put_back_in(0, update->dt);
 }

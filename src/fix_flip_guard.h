@@ -27,6 +27,17 @@
    binder (fix binder/stokes, binder/bridges) move as a body, by the map at their group's
    centre of mass: the correction must not shear an agglomerate. The dt of the last run
    is kept in restart files.
+   Atoms left outside the box at the end of a run. An atom can leave the box after the
+   periodic remap of a step's rebuild (pair hard/overlap's contact rule moves atoms after it,
+   and a step need not rebuild); an uninterrupted run puts it back at the next step's
+   rebuild, in the box of the step before, so that it joins the images' lag. Between runs,
+   LAMMPS puts it back (in the next run's setup, or in write_restart and write_data) in the
+   current box, without the lag: an atom crossing the sheared boundary then lands h_rate x
+   dt (a step of the shear, ly x shear rate x dt: about 4.6 particle diameters in the dense
+   granular deck) off its neighbours across it, often deep inside one of them. At the end
+   of a run on a sheared box this fix does that crossing itself, by the box vector less its
+   lag (h_rate x dt) and with the velocity change of 'remap v': after the next drift the
+   atom is where the uninterrupted run would have it.
    Reproducible runs on 3 or more ranks: fix deform's flip and load balancing migrate atoms
    with Irregular, which appends what a rank receives in the order the messages arrive; right
    after a flip or a fix balance's step (this fix's pre_exchange follows theirs, being made
@@ -56,6 +67,7 @@ class FixFlipGuard : public Fix {
   void post_integrate() override;
   void pre_exchange() override;
   void end_of_step() override;
+  void post_run() override;
   void write_restart(FILE *) override;
   void restart(char *) override;
 
@@ -65,7 +77,9 @@ class FixFlipGuard : public Fix {
   double last_dt;    // time step of the last run set up (0: none yet)
 
   bool tilt_past_half() const;
-  void cross(int i, int dim, int direction);
+  bool sheared_box() const;
+  void cross(int i, int dim, int direction, double lag = 0.0);
+  void put_back_in(int lowest, double lag);
   bool balancing_now() const;
   void put_in_fixed_order();
   void follow_image_lag(double change_of_dt);
