@@ -47,7 +47,7 @@ using namespace LAMMPS_NS;
 using namespace FixConst;
 
 namespace {
-constexpr int NVECTOR = 10;
+constexpr int NVECTOR = 12;
 constexpr int SYNC_WIDTH = 9;      // x, v, omega changes forwarded to the ghosts
 constexpr int SOLVE_WIDTH = 6;     // the network solve's impulses / velocity changes
 constexpr int NRESTART = 8;        // global restart values
@@ -103,14 +103,15 @@ FixBinderBridges::FixBinderBridges(LAMMPS *lmp, int narg, char **arg) :
     partner(nullptr), impulse(nullptr), list(nullptr), pair_lists(nullptr), exchange(this), comm_data(nullptr), comm_width(0),
     nbridges(0.0), ruptures(0.0), formations(0.0), dissipated(0.0), rotations(0.0), omega_z(0.0),
     last_iterations(0),
-    last_residual(0.0), last_held(0), warned_contacts(false), last_solve_step(-1), initialised(0), warned(false), rmax(0.0),
+    last_residual(0.0), last_held(0), last_solve_step(-1), initialised(0), unconverged_steps(0.0), unsettled_steps(0.0),
+    unconverged_warnings(0), unsettled_warnings(0), rmax(0.0),
     release_bits(0), captured(0.0)
 {
   vector_flag = 1;
   size_vector = NVECTOR;
   global_freq = 1;
   extvector = -1;
-  extlist = new int[NVECTOR]{1, 1, 1, 1, 0, 0, 0, 0, 1, 1};
+  extlist = new int[NVECTOR]{1, 1, 1, 1, 0, 0, 0, 0, 1, 1, 0, 0};
   restart_global = 1;
   restart_peratom = 1;
   comm_forward = SYNC_WIDTH;
@@ -379,7 +380,6 @@ void FixBinderBridges::setup_pre_force(int vflag)
 void FixBinderBridges::setup(int vflag)
 {
   v_init(vflag);
-  warned = warned_contacts = false;
   double local = 0.0;
   for (int i = 0; i < atom->nlocal; ++i)
     if (atom->mask[i] & groupbit) local = std::max(local, atom->radius[i]);
@@ -728,23 +728,29 @@ void FixBinderBridges::bridge_step(bool at_setup)
     last_iterations = res.iterations;
     last_residual = res.residual;
     last_held = res.held;
-    if (!res.settled && !warned_contacts) {
-      warned_contacts = true;
-      if (comm->me == 0)
-        error->warning(FLERR, "Fix {}: the held contacts still changed after 20 "
-                       "active-set passes on step {} ({} held); warned once per run", style,
-                       update->ntimestep, res.held);
+    // (the solve's outcome is global: every rank counts alike)
+    if (!res.settled) {
+      unsettled_steps += 1.0;
+      if (unsettled_warnings < WARN_LIMIT && comm->me == 0)
+        error->warning(FLERR, "Fix {}: the held contacts still changed after 20 active-set passes "
+                       "on step {} ({} held){}", style, update->ntimestep, res.held,
+                       unsettled_warnings + 1 == WARN_LIMIT ? "; further such warnings, in this run "
+                       "and later ones, are only counted (the fix's output 12)" : "");
+      ++unsettled_warnings;
     }
     last_solve_step = update->ntimestep;
     // CG stopped on its own criterion unless it used up its iterations; the true residual
     // it reports can then still exceed the tolerance by the round-off of the velocity
     // update, once relative velocities are some 1e-13 of the velocities themselves
-    if (!res.converged && res.exhausted && !warned) {
-      warned = true;
-      if (comm->me == 0)
-        error->warning(FLERR, "Fix {}: bridge solve did not converge on step {}: relative "
-                       "residual {:.3g} after {} iterations (tolerance {:.3g}); warned once per run",
-                       style, update->ntimestep, res.residual, res.iterations, tolerance);
+    if (!res.converged && res.exhausted) {
+      unconverged_steps += 1.0;
+      if (unconverged_warnings < WARN_LIMIT && comm->me == 0)
+        error->warning(FLERR, "Fix {}: bridge solve did not converge on step {}: relative residual "
+                       "{:.3g} after {} iterations (tolerance {:.3g}){}", style, update->ntimestep,
+                       res.residual, res.iterations, tolerance, unconverged_warnings + 1 == WARN_LIMIT ?
+                       "; further such warnings, in this run and later ones, are only counted (the "
+                       "fix's output 11)" : "");
+      ++unconverged_warnings;
     }
   }
 
@@ -808,6 +814,8 @@ double FixBinderBridges::compute_vector(int n)
     case 7: return omega_z;
     case 8: return captured;
     case 9: return last_held;
+    case 10: return unconverged_steps;
+    case 11: return unsettled_steps;
     default: return 0.0;
   }
 }
@@ -903,24 +911,25 @@ int FixBinderBridges::maxsize_restart()
   return 2 + 4 * MAXBRIDGE;
 }
 
-// Global restart data, format 3 (doubles): RESTART_MARKER, version, the NRESTART values of
+// Global restart data, format 4 (doubles): RESTART_MARKER, version, the NRESTART values of
 // format 1 (ruptures, formations, dissipated, iterations, residual, last solve step,
 // initialised, rotations), omega_z of the last step, atoms captured (format 2 ends before
-// it: none captured). Format 1 began with the ruptures (>= 0), never with the marker.
+// it: none captured), the steps unconverged and unsettled (format 3 ends before them:
+// none counted). Format 1 began with the ruptures (>= 0), never with the marker.
 static constexpr double RESTART_MARKER = -5.0e7;
-static constexpr int RESTART_VERSION = 3;
+static constexpr int RESTART_VERSION = 4;
 
 void FixBinderBridges::write_restart(FILE *fp)
 {
   if (comm->me == 0) {
-    const double state[NRESTART + 4] = {RESTART_MARKER, RESTART_VERSION, ruptures, formations,
+    const double state[NRESTART + 6] = {RESTART_MARKER, RESTART_VERSION, ruptures, formations,
                                         dissipated, static_cast<double>(last_iterations),
                                         last_residual, static_cast<double>(last_solve_step),
                                         static_cast<double>(initialised), rotations, omega_z,
-                                        captured};
+                                        captured, unconverged_steps, unsettled_steps};
     const int size = sizeof(state);
     fwrite(&size, sizeof(int), 1, fp);
-    fwrite(state, sizeof(double), NRESTART + 4, fp);
+    fwrite(state, sizeof(double), NRESTART + 6, fp);
   }
 }
 
@@ -928,11 +937,14 @@ void FixBinderBridges::restart(char *buf)
 {
   auto state = reinterpret_cast<double *>(buf);
   if (state[0] < 0.0) {
-    if (state[0] != RESTART_MARKER || !(state[1] == 2 || state[1] == RESTART_VERSION))
+    const double version = state[1];
+    if (state[0] != RESTART_MARKER || !(version == 2 || version == 3 || version == RESTART_VERSION))
       error->all(FLERR, "Fix {}: restart data of an unknown format ({} {}; this WETAGG reads "
-                 "formats 1 to {})", style, state[0], state[1], RESTART_VERSION);
+                 "formats 1 to {})", style, state[0], version, RESTART_VERSION);
     omega_z = state[2 + NRESTART];
-    captured = state[1] == RESTART_VERSION ? state[3 + NRESTART] : 0.0;
+    captured = version >= 3 ? state[3 + NRESTART] : 0.0;
+    unconverged_steps = version >= 4 ? state[4 + NRESTART] : 0.0;
+    unsettled_steps = version >= 4 ? state[5 + NRESTART] : 0.0;
     state += 2;
   }
   ruptures = state[0];

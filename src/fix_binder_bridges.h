@@ -147,10 +147,15 @@ class FixBinderBridges : public Fix {
   int last_iterations;     // CG iterations of the last solve
   double last_residual;    // its relative residual
   int last_held;           // contact bridges held at zero approach in the last solve
-  bool warned_contacts;    // an unsettled contact set reported in this run
   bigint last_solve_step;  // step of the last solve (-1: none yet)
   int initialised;         // the initial bridges were made
-  bool warned;             // non-convergence reported in this run
+  // steps since the fix was defined whose solve used up its iterations / whose held
+  // contacts did not settle (in restart files), and the warnings given of each, at most
+  // WARN_LIMIT over all runs (decks of many short runs would otherwise give one per run,
+  // enough to reach LAMMPS's own limit, after which it prints no warning of any kind)
+  double unconverged_steps, unsettled_steps;
+  int unconverged_warnings, unsettled_warnings;
+  static constexpr int WARN_LIMIT = 10;
   double rmax;             // largest radius in the group
   int release_bits;        // groups a captured atom leaves (integrators of none of the group)
   double captured;         // atoms captured since the fix was defined

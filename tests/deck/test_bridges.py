@@ -870,4 +870,34 @@ for flag, nprocs, expected in (("no", 1, 37.0), ("yes", 1, 1.0), ("yes", 2, 1.0)
             f"(expected {expected:g}); momentum drift {drift:.1e}")
 
 
+# ---------------------------------------------------------------------------------------
+# 14. Warnings of a solve that runs out of iterations: the restart test's cluster with
+# 'iterations 1' (the CG cannot reach its tolerance in one). Each such step is counted in
+# output 11, and at most 10 warnings are given since the fix was defined, over all its
+# runs (one per run before: a deck of many short runs reached LAMMPS's own limit of 100
+# warnings, after which LAMMPS prints none of any kind); the count goes on across a restart.
+# ---------------------------------------------------------------------------------------
+STARVED = f"""{tail()}
+fix br all binder/bridges law constant tau 0.5 rupture 0.04 form 0.03 tolerance 1e-10 iterations 1
+timestep 0.01
+thermo_style custom step f_br[11] f_br[12]
+thermo_modify norm no
+thermo 1
+"""
+for np_ in (1, 2):
+    out, wd = run_ok(head(cutoff=2.0) + f"read_data {data}\n" + STARVED + "run 4\n" * 4 +
+                     "write_restart starved.restart\n", workdir=workdir(), nprocs=np_)
+    warned = out.count("WARNING: Fix binder/bridges: bridge solve did not converge on step")
+    rows = thermo(out)
+    counted = rows[-1]["f_br[11]"] if rows else -1
+    solved = len({int(r["Step"]) for r in rows})    # the setup solve of step 0 and steps 1-16
+    more, _ = run_ok(f"{PREAMBLE}\nread_restart starved.restart\n" + STARVED + "run 4\n", workdir=wd, nprocs=np_)
+    after = thermo(more)[-1]["f_br[11]"] if thermo(more) else -1
+    c.check(warned == 10 and counted == solved == 17 and after == counted + 4 and
+            "further such warnings, in this run and later ones, are only counted (the fix's output 11)" in out,
+            f"iterations 1 in four runs of 4 steps, {np_} rank(s): {warned} warnings in all (expected 10), "
+            f"{counted:.0f} unconverged steps counted of {solved} solved (expected 17), {after:.0f} after a "
+            f"restart and 4 more steps (expected {counted + 4:.0f})")
+
+
 c.finish()
