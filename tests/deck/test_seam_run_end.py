@@ -11,7 +11,8 @@ itself at the end of the run, with the lag. Checked: a disk crossing the boundar
 downward while the lists are rebuilt every 25 steps only, in one run of 30 steps against
 two runs of 15 (it is outside at the split), and against a run, write_restart,
 read_restart and a run: the same positions and image flags to round-off, on 1 and 2 ranks
-and in 3D (before the fix, the split runs' disk ended h_rate x dt = 0.1 off in x)."""
+and in 3D, across y under xy shear and across z under xz shear (before the fix, the split
+runs' disk ended h_rate x dt = 0.1 off in x)."""
 import os
 import sys
 
@@ -25,8 +26,16 @@ YB, VY = 0.05, -0.5    # the crossing disk: leaves the box through y = 0 on step
 XB, XA, YA = 10.0, 4.0, 10.0    # and a disk far from it (something else to integrate)
 
 
-def deck(dim, runs, tail=""):
+def deck(dim, runs, tail="", shear="xy"):
+    """The two disks; with shear xz (3D) the disk crosses the z boundary instead of y."""
     z = "-0.5 0.5" if dim == 2 else f"0 {L}"
+    across = 1 if shear == "xy" else 2
+    b = [XB, L / 2, 0.0 if dim == 2 else L / 2]
+    b[across] = YB
+    vb = [RATE * YB, 0.0, 0.0]
+    vb[across] = VY
+    a = [XA, YA, 0.0 if dim == 2 else L / 2]
+    va = RATE * a[across]
     return PREAMBLE + f"""units lj
 dimension {dim}
 atom_style sphere
@@ -34,28 +43,28 @@ boundary p p p
 comm_modify vel yes
 region box prism 0 {L} 0 {L} {z} 0 0 0
 create_box 1 box
-create_atoms 1 single {XB} {YB} {0.0 if dim == 2 else L / 2}
-create_atoms 1 single {XA} {YA} {0.0 if dim == 2 else L / 2}
+create_atoms 1 single {b[0]} {b[1]} {b[2]}
+create_atoms 1 single {a[0]} {a[1]} {a[2]}
 set type 1 diameter 1.0
 set type 1 mass 1.0
 velocity all set 0.0 0.0 0.0
 group b id 1
 group a id 2
-velocity b set {RATE * YB} {VY} 0.0
-velocity a set {RATE * YA} 0.0 0.0
+velocity b set {vb[0]} {vb[1]} {vb[2]}
+velocity a set {va} 0.0 0.0
 pair_style hard/overlap
 pair_coeff * * 0.5
-""" + STYLES.format(enforce="fix 2d all enforce2d" if dim == 2 else "") + f"timestep {DT}\n" + \
-        "\n".join(f"run {n}" for n in runs) + "\n" + tail
+""" + styles(dim, shear) + f"timestep {DT}\n" + "\n".join(f"run {n}" for n in runs) + "\n" + tail
 
 
 # the lists rebuilt on steps 25, 50, ... only: the disk that leaves on step 11 is outside
 # the box when a run of 15 steps ends, and an uninterrupted run puts it back on step 25
-STYLES = """neighbor 1.0 bin
+def styles(dim, shear):
+    return f"""neighbor 1.0 bin
 neigh_modify delay 0 every 25 check no
 fix move all nve
-fix shear all deform 1 xy erate 0.5 remap v
-{enforce}
+fix shear all deform 1 {shear} erate {RATE} remap v
+{"fix 2d all enforce2d" if dim == 2 else ""}
 """
 DUMP = "write_dump all custom end.txt id x y z ix iy iz modify sort id format float %.17g\n"
 
@@ -83,26 +92,27 @@ def miss(a, b):
     return worst, all(a[i][3:] == b[i][3:] for i in a)
 
 
-for dim in (2, 3):
-    whole, _ = final(deck(dim, [30], DUMP))
-    crossed = whole is not None and whole[1][4] == -1 and whole[1][1] > L - 1
-    c.check(crossed, f"{dim}D: the disk crossed the sheared boundary downward in the run of 30 steps "
-            f"(y {whole[1][1] if whole else '?'}, image {whole[1][4] if whole else '?'})")
+for dim, shear in ((2, "xy"), (3, "xy"), (3, "xz")):
+    across = 1 if shear == "xy" else 2
+    name = f"{dim}D, shear {shear}"
+    whole, _ = final(deck(dim, [30], DUMP, shear))
+    crossed = whole is not None and whole[1][3 + across] == -1 and whole[1][across] > L - 1
+    c.check(crossed, f"{name}: the disk crossed the sheared boundary downward in the run of 30 steps "
+            f"(at {whole[1][across] if whole else '?'}, image {whole[1][3 + across] if whole else '?'})")
     for np_ in ((1, 2) if dim == 2 else (1,)):
-        split, _ = final(deck(dim, [15, 15], DUMP), nprocs=np_)
+        split, _ = final(deck(dim, [15, 15], DUMP, shear), nprocs=np_)
         worst, images = miss(split, whole)
         c.check(worst < 1e-12 and images,
-                f"{dim}D, {np_} rank(s): two runs of 15 steps end where one run of 30 does (positions "
+                f"{name}, {np_} rank(s): two runs of 15 steps end where one run of 30 does (positions "
                 f"to {worst:.1e}, image flags {'equal' if images else 'differ'}; without the fix the disk "
                 f"would be {HR * DT:g} off in x)")
     # the same across a restart: write_restart puts atoms in the box too
-    first, wd = final(deck(dim, [15], "write_restart end.restart\n" + DUMP))
-    second = PREAMBLE + "read_restart end.restart\ncomm_modify vel yes\n" + \
-        STYLES.format(enforce="fix 2d all enforce2d" if dim == 2 else "") + f"timestep {DT}\nrun 15\n" + DUMP
+    first, wd = final(deck(dim, [15], "write_restart end.restart\n" + DUMP, shear))
+    second = PREAMBLE + "read_restart end.restart\ncomm_modify vel yes\n" + styles(dim, shear) + \
+        f"timestep {DT}\nrun 15\n" + DUMP
     after, _ = final(second, workdir=wd)
     worst, images = miss(after, whole)
     c.check(first is not None and worst < 1e-12 and images,
-            f"{dim}D: run, write_restart, read_restart, run ends where the one run does (positions to "
+            f"{name}: run, write_restart, read_restart, run ends where the one run does (positions to "
             f"{worst:.1e}, image flags {'equal' if images else 'differ'})")
-
 c.finish()
