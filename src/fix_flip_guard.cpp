@@ -8,6 +8,7 @@
 #include "group.h"
 #include "lees_edwards.h"
 #include "modify.h"
+#include "output.h"
 #include "update.h"
 
 #include <algorithm>
@@ -202,9 +203,20 @@ bool FixFlipGuard::tilt_past_half() const
   return false;
 }
 
+// A restart file written on this step (LAMMPS writes it after end_of_step) holds the atoms
+// outside the box with their coordinates wrapped in the file but neither their image flags
+// nor their velocities changed (WriteRestart's remap for fix deform), so an atom across
+// the sheared boundary would come back with the wrong image and a velocity off by the full
+// shear velocity. On such a step they are put back in here as at the end of a run (this
+// fix's end_of_step follows fix deform's and fix recenter/shear's, which are made before
+// it), and the lists are rebuilt on the next step, where the moved atoms' ghosts change.
 void FixFlipGuard::end_of_step()
 {
   flip_due = tilt_past_half();
+  if (output->restart_flag && output->next_restart == update->ntimestep && sheared_box()) {
+    put_back_in(0, update->dt);
+    next_reneighbor = update->ntimestep + 1;
+  }
 }
 
 // moves atom i by one box vector along dim (0 = x, 1 = y, 2 = z) with the Lees-Edwards

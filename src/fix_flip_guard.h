@@ -37,7 +37,11 @@
    granular deck) off its neighbours across it, often deep inside one of them. At the end
    of a run on a sheared box this fix does that crossing itself, by the box vector less its
    lag (h_rate x dt) and with the velocity change of 'remap v': after the next drift the
-   atom is where the uninterrupted run would have it.
+   atom is where the uninterrupted run would have it. It does the same at the end of a step
+   on which LAMMPS writes a restart file ('restart N'): the file would hold such an atom
+   (fix recenter/shear moves atoms after the rebuild, so an atom near the boundary is
+   outside whenever a step ends) with its coordinates wrapped but neither its image flag nor
+   its velocity changed, and the lists are rebuilt on the next step.
    Reproducible runs on 3 or more ranks: fix deform's flip and load balancing migrate atoms
    with Irregular, which appends what a rank receives in the order the messages arrive; right
    after a flip or a fix balance's step (this fix's pre_exchange follows theirs, being made

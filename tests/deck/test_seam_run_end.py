@@ -10,7 +10,8 @@ inside one of them). Pair hard/overlap's internal fix WETAGG/FLIPGUARD puts it b
 itself at the end of the run, with the lag. Checked: a disk crossing the boundary
 downward while the lists are rebuilt every 25 steps only, in one run of 30 steps against
 two runs of 15 (it is outside at the split), and against a run, write_restart,
-read_restart and a run: the same positions and image flags to round-off, on 1 and 2 ranks
+read_restart and a run, and a restart file written during the run (also with fix recenter/shear, which moves atoms
+after the rebuild): the same positions and image flags to round-off, on 1 and 2 ranks
 and in 3D, across y under xy shear and across z under xz shear (before the fix, the split
 runs' disk ended h_rate x dt = 0.1 off in x)."""
 import os
@@ -115,4 +116,62 @@ for dim, shear in ((2, "xy"), (3, "xy"), (3, "xz")):
     c.check(first is not None and worst < 1e-12 and images,
             f"{name}: run, write_restart, read_restart, run ends where the one run does (positions to "
             f"{worst:.1e}, image flags {'equal' if images else 'differ'})")
+# a restart file written during the run ('restart 15': LAMMPS rebuilds on that step, so the
+# disk is in the box), read in a fresh process and run on: the same end
+whole, _ = final(deck(2, [30], DUMP))
+first, wd = final(deck(2, [], "restart 15 mid.*.restart\nrun 30\n" + DUMP))
+second = PREAMBLE + "read_restart mid.15.restart\ncomm_modify vel yes\n" + styles(2, "xy") + \
+    f"timestep {DT}\nrun 15\n" + DUMP
+after, _ = final(second, workdir=wd) if os.path.exists(os.path.join(wd, "mid.15.restart")) else (None, wd)
+worst, images = miss(after, whole)
+c.check(worst < 1e-12 and images,
+        f"2D: a restart file written on step 15 of the run, read and run on: ends where the one run does "
+        f"(positions to {worst:.1e}, image flags {'equal' if images else 'differ'})")
+# fix recenter/shear moves every atom after the step's rebuild, so an atom near the
+# boundary is outside the box whenever a step ends; on a step that writes a restart file
+# LAMMPS wraps such an atom's coordinates in the file without its image flag or velocity
+# (a velocity off by the full shear velocity once read). Disk 1 (y 0.073) is carried below
+# y = 0 by the recentring (disk 2, held at the centre, rises at 0.5) on step 15, the step
+# 'restart 15' writes: read back and run on, it ends where the one run does
+def recentred(runs, tail=""):
+    return PREAMBLE + f"""units lj
+dimension 2
+atom_style sphere
+boundary p p p
+comm_modify vel yes
+region box prism 0 {L} 0 {L} -0.5 0.5 0 0 0
+create_box 1 box
+create_atoms 1 single 10.0 0.073 0.0
+create_atoms 1 single 4.0 10.0 0.0
+set type 1 diameter 1.0
+set type 1 mass 1.0
+group a id 2
+velocity all set {RATE * 0.073} 0.0 0.0
+velocity a set {RATE * 10.0} 0.5 0.0
+pair_style hard/overlap
+pair_coeff * * 0.5
+""" + RECENTRED + f"timestep {DT}\n" + "\n".join(f"run {n}" for n in runs) + "\n" + tail
+
+
+RECENTRED = """neighbor 1.0 bin
+neigh_modify delay 0 every 1 check yes
+fix move all nve
+fix shear all deform 1 xy erate 0.5 remap v
+fix 2d all enforce2d
+fix hold a recenter/shear
+"""
+for np_ in (1, 2):
+    whole, _ = final(recentred([30], DUMP), nprocs=np_)
+    first, wd = final(recentred([], "restart 15 mid.*.restart\nrun 30\n" + DUMP), nprocs=np_)
+    second = PREAMBLE + "read_restart mid.15.restart\ncomm_modify vel yes\n" + RECENTRED + \
+        f"timestep {DT}\nrun 15\n" + DUMP
+    after, _ = final(second, nprocs=np_, workdir=wd) if first else (None, wd)
+    worst, images = miss(after, whole)
+    same, _ = miss(first, whole)
+    crossed = whole is not None and whole[1][4] == -1
+    c.check(crossed and worst < 1e-12 and images and same < 1e-12,
+            f"recentred, {np_} rank(s): the disk carried across the boundary on the step a restart file "
+            f"is written; the run that writes it ends where one without does ({same:.1e}), and the run "
+            f"from the file too (positions to {worst:.1e}, image flags {'equal' if images else 'differ'}; "
+            f"LAMMPS alone: 1.4 off, image 0, velocity off by 10)")
 c.finish()
