@@ -110,24 +110,20 @@ void FaultWatch::end_step(const char *style, double max_overlap, bool converged,
   last_deepest = all[0] > 0.0 ? all[0] : 0.0;
   if (max_overlap > 0.0 && all[0] > max_overlap) {
     ++deep_steps;
-    if (overlap_warnings < WARN_LIMIT) {
+    if (overlap_warnings.take()) {    // on every rank: all of them take part in largest()
       double at[3] = {deep_at[0], deep_at[1], deep_at[2]};
       largest(deepest, deep_pair, 2, value, ids, at);
-      ++overlap_warnings;    // on every rank: all of them take part in largest()
       if (comm->me == 0)
         error->warning(FLERR, "Pair style {}: atoms {} and {} overlap by {:.4g} of their contact "
                        "distance at ({:.6g}, {:.6g}, {:.6g}) on step {} (maxoverlap {}){}", style, ids[0],
                        ids[1], value, at[0], at[1], at[2], update->ntimestep, max_overlap,
-                       overlap_warnings == WARN_LIMIT ? "; further such warnings, in this run and later "
-                       "ones, are only counted (compute pair hard/overlap, element 6)" : "");
+                       overlap_warnings.tail("compute pair hard/overlap, element 6"));
     }
   }
   if (!converged) {
-    if (solve_warnings < WARN_LIMIT) {
+    if (solve_warnings.take()) {
       largest(worst, worst_pair, 3, value, ids);
-      ++solve_warnings;
-      const char *more = solve_warnings == WARN_LIMIT ? "; further such warnings, in this run and later "
-                                                        "ones, are only counted (compute pair hard/overlap, element 5)" : "";
+      const std::string more = solve_warnings.tail("compute pair hard/overlap, element 5");
       const double relative = fastest > 0.0 ? value / fastest : value;
       if (comm->me == 0 && ids[2])
         error->warning(FLERR, "Pair style {}: contact solve cut short on step {}: its {} sweeps ran "

@@ -5,11 +5,9 @@
    atoms are errors (what follows them is garbage); a pair overlapping beyond a set
    fraction of its contact distance, and a step whose contact solve ran out of sweeps, are
    warnings (the run may recover, and the counts stay in compute pair's outputs). Each
-   warning names the atoms and the step; after WARN_LIMIT warnings of a kind the rest are
-   suppressed (steps with a deep overlap and unconverged steps stay counted in compute
-   pair's outputs). The limit holds since the pair style was defined, not per run: decks
-   that run a long simulation as many short runs (one strain unit each) would otherwise
-   print WARN_LIMIT warnings for every one of them.
+   warning names the atoms and the step; after 10 warnings of a kind since the pair style was
+   defined the rest are suppressed (warning_limit.h; steps with a deep overlap and
+   unconverged steps stay counted in compute pair's outputs).
 ------------------------------------------------------------------------- */
 
 #ifndef WETAGG_FAULT_WATCH_H
@@ -17,12 +15,12 @@
 
 #include "lmptype.h"
 #include "pointers.h"
+#include "warning_limit.h"
 
 namespace LAMMPS_NS {
 
 class FaultWatch : protected Pointers {
  public:
-  static constexpr int WARN_LIMIT = 10;
   explicit FaultWatch(LAMMPS *lmp) : Pointers(lmp) {}
 
   // Errors (on every rank) if an owned atom has a non-finite position or velocity, or if
@@ -61,7 +59,7 @@ class FaultWatch : protected Pointers {
 
   // Steps so far (kept across runs and in restart files by the pair style) in which some
   // pair overlapped beyond max_overlap, and the deepest overlap of the last step (global,
-  // 0 if none): warnings stop after WARN_LIMIT, these keep counting.
+  // 0 if none): warnings stop after WarningLimit::LIMIT, these keep counting.
   bigint deep_steps = 0;
   double last_deepest = 0.0;
 
@@ -72,7 +70,7 @@ class FaultWatch : protected Pointers {
   double deepest = -1.0, worst = -1.0;
   tagint deep_pair[2] = {0, 0}, worst_pair[3] = {0, 0, 0};
   double deep_at[3] = {0.0, 0.0, 0.0};
-  int overlap_warnings = 0, solve_warnings = 0;
+  wetagg::WarningLimit overlap_warnings, solve_warnings;
 };
 
 }    // namespace LAMMPS_NS

@@ -104,7 +104,7 @@ FixBinderBridges::FixBinderBridges(LAMMPS *lmp, int narg, char **arg) :
     nbridges(0.0), ruptures(0.0), formations(0.0), dissipated(0.0), rotations(0.0), omega_z(0.0),
     last_iterations(0),
     last_residual(0.0), last_held(0), last_solve_step(-1), initialised(0), unconverged_steps(0.0), unsettled_steps(0.0),
-    unconverged_warnings(0), unsettled_warnings(0), rmax(0.0),
+    rmax(0.0),
     release_bits(0), captured(0.0)
 {
   vector_flag = 1;
@@ -731,12 +731,10 @@ void FixBinderBridges::bridge_step(bool at_setup)
     // (the solve's outcome is global: every rank counts alike)
     if (!res.settled) {
       unsettled_steps += 1.0;
-      if (unsettled_warnings < WARN_LIMIT && comm->me == 0)
+      if (unsettled_warnings.take() && comm->me == 0)
         error->warning(FLERR, "Fix {}: the held contacts still changed after 20 active-set passes "
                        "on step {} ({} held){}", style, update->ntimestep, res.held,
-                       unsettled_warnings + 1 == WARN_LIMIT ? "; further such warnings, in this run "
-                       "and later ones, are only counted (the fix's output 12)" : "");
-      ++unsettled_warnings;
+                       unsettled_warnings.tail("the fix's output 12"));
     }
     last_solve_step = update->ntimestep;
     // CG stopped on its own criterion unless it used up its iterations; the true residual
@@ -744,13 +742,10 @@ void FixBinderBridges::bridge_step(bool at_setup)
     // update, once relative velocities are some 1e-13 of the velocities themselves
     if (!res.converged && res.exhausted) {
       unconverged_steps += 1.0;
-      if (unconverged_warnings < WARN_LIMIT && comm->me == 0)
+      if (unconverged_warnings.take() && comm->me == 0)
         error->warning(FLERR, "Fix {}: bridge solve did not converge on step {}: relative residual "
                        "{:.3g} after {} iterations (tolerance {:.3g}){}", style, update->ntimestep,
-                       res.residual, res.iterations, tolerance, unconverged_warnings + 1 == WARN_LIMIT ?
-                       "; further such warnings, in this run and later ones, are only counted (the "
-                       "fix's output 11)" : "");
-      ++unconverged_warnings;
+                       res.residual, res.iterations, tolerance, unconverged_warnings.tail("the fix's output 11"));
     }
   }
 

@@ -18,6 +18,7 @@ FixStyle(binder/bridges,FixBinderBridges);
 #include "binder_capture.h"
 #include "core/bridge_network.h"
 #include "fix.h"
+#include "warning_limit.h"
 
 #include <vector>
 
@@ -150,12 +151,10 @@ class FixBinderBridges : public Fix {
   bigint last_solve_step;  // step of the last solve (-1: none yet)
   int initialised;         // the initial bridges were made
   // steps since the fix was defined whose solve used up its iterations / whose held
-  // contacts did not settle (in restart files), and the warnings given of each, at most
-  // WARN_LIMIT over all runs (decks of many short runs would otherwise give one per run,
-  // enough to reach LAMMPS's own limit, after which it prints no warning of any kind)
+  // contacts did not settle (in restart files), and the warnings given of each (capped
+  // over all runs: warning_limit.h)
   double unconverged_steps, unsettled_steps;
-  int unconverged_warnings, unsettled_warnings;
-  static constexpr int WARN_LIMIT = 10;
+  wetagg::WarningLimit unconverged_warnings, unsettled_warnings;
   double rmax;             // largest radius in the group
   int release_bits;        // groups a captured atom leaves (integrators of none of the group)
   double captured;         // atoms captured since the fix was defined

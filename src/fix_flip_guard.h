@@ -82,7 +82,7 @@ class FixFlipGuard : public Fix {
 
   bool tilt_past_half() const;
   bool sheared_box() const;
-  void cross(int i, int dim, int direction, double lag = 0.0);
+  void cross(int i, int dim, int direction, double lag);
   void put_back_in(int lowest, double lag);
   bool balancing_now() const;
   void put_in_fixed_order();
