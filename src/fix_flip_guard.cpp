@@ -20,7 +20,7 @@ using namespace LAMMPS_NS;
 using namespace FixConst;
 
 FixFlipGuard::FixFlipGuard(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), flip_due(false), ncrossed(0), last_dt(0.0)
+    Fix(lmp, narg, arg), flip_due(false), last_dt(0.0)
 {
   force_reneighbor = 1;
   next_reneighbor = -1;
@@ -239,7 +239,6 @@ void FixFlipGuard::cross(int i, int dim, int direction, double lag)
   const imageint others = image ^ (idim << shift);
   idim = (idim - direction) & IMGMASK;    // moved up one box: image count down
   image = others | (idim << shift);
-  ++ncrossed;
 }
 
 // Each atom of the deformed group that lies outside the box, moved back in across the

@@ -77,7 +77,6 @@ class FixFlipGuard : public Fix {
 
  protected:
   bool flip_due;     // a tilt is past half a box length: fix deform flips next step
-  bigint ncrossed;   // atoms moved across a boundary here
   double last_dt;    // time step of the last run set up (0: none yet)
 
   bool tilt_past_half() const;
