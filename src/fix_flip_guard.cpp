@@ -208,11 +208,17 @@ bool FixFlipGuard::tilt_past_half() const
 // nor their velocities changed (WriteRestart's remap for fix deform), so an atom across
 // the sheared boundary would come back with the wrong image and a velocity off by the full
 // shear velocity. On such a step they are put back in here as at the end of a run (this
-// fix's end_of_step follows fix deform's and fix recenter/shear's, which are made before
-// it), and the lists are rebuilt on the next step, where the moved atoms' ghosts change.
+// fix's end_of_step follows fix deform's and that of a fix recenter/shear defined before
+// the pair style's first run; one defined later calls put_in_for_restart after its own
+// move), and the lists are rebuilt on the next step, where the moved atoms' ghosts change.
 void FixFlipGuard::end_of_step()
 {
   flip_due = tilt_past_half();
+  put_in_for_restart();
+}
+
+void FixFlipGuard::put_in_for_restart()
+{
   if (output->restart_flag && output->next_restart == update->ntimestep && sheared_box()) {
     put_back_in(0, update->dt);
     next_reneighbor = update->ntimestep + 1;

@@ -71,6 +71,9 @@ class FixFlipGuard : public Fix {
   void post_integrate() override;
   void pre_exchange() override;
   void end_of_step() override;
+  // on a step that writes a restart file: the atoms outside the box put back in (see
+  // end_of_step); also called by a fix that moves atoms at end_of_step after this one
+  void put_in_for_restart();
   void post_run() override;
   void write_restart(FILE *) override;
   void restart(char *) override;

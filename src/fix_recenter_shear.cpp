@@ -27,7 +27,9 @@
 #include "core/shear_frame.h"
 #include "domain.h"
 #include "error.h"
+#include "fix_flip_guard.h"
 #include "group.h"
+#include "modify.h"
 #include "lees_edwards.h"
 #include "update.h"
 #include "wetagg_output.h"
@@ -38,7 +40,7 @@ using namespace LAMMPS_NS;
 using namespace FixConst;
 
 FixRecenterShear::FixRecenterShear(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), boosted(0), shift{0, 0, 0}, last{0, 0, 0}, last_step(-1)
+    Fix(lmp, narg, arg), boosted(0), shift{0, 0, 0}, last{0, 0, 0}, last_step(-1), guard_before(nullptr)
 {
   if (narg != 3)
     error->all(FLERR, "Fix {} takes no arguments after the group, got '{}'", style, arg[3]);
@@ -67,6 +69,17 @@ void FixRecenterShear::init()
   if (r[0] != 0.0 || r[1] != 0.0 || r[2] != 0.0 || r[3] != 0.0 || r[4] != 0.0)
     error->all(FLERR, "Fix {} supports simple shear by the xy tilt only (fix deform xy erate); "
                "this box also changes its lengths or its xz/yz tilts", style);
+  // pair hard/overlap's WETAGG/FLIPGUARD puts atoms outside the box back in at the end
+  // of a step that writes a restart file; made at the pair style's first run, it comes
+  // before this fix if this fix was defined after that run, and then this fix asks it again
+  // after its own move (see end_of_step)
+  guard_before = nullptr;
+  const int guard = modify->find_fix("WETAGG_FLIPGUARD");
+  for (int f = 0; guard >= 0 && f < modify->nfix; ++f)
+    if (modify->fix[f] == this) {
+      if (guard < f) guard_before = dynamic_cast<FixFlipGuard *>(modify->fix[guard]);
+      break;
+    }
   // a dynamic group is only filled at setup: recenter() checks it then
   if (!group->dynamic[igroup] && group->count(igroup) == 0)
     error->all(FLERR, "Fix {} group {} is empty", style, group->names[igroup]);
@@ -138,6 +151,7 @@ void FixRecenterShear::end_of_step()
 {
   domain->h_ratelo[0] = -0.5 * domain->h_rate[5];
   recenter();
+  if (guard_before) guard_before->put_in_for_restart();
 }
 
 double FixRecenterShear::compute_vector(int n)

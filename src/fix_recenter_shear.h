@@ -34,6 +34,7 @@ class FixRecenterShear : public Fix {
   double shift[3];      // total displacement applied
   double last[3];       // displacement of the last step
   bigint last_step;     // step of the last recentring (-1: none); kept in restart files
+  class FixFlipGuard *guard_before;    // pair hard/overlap's guard, if its end_of_step comes first
 
   void centre_frame();
   void recenter();

@@ -11,7 +11,7 @@ itself at the end of the run, with the lag. Checked: a disk crossing the boundar
 downward while the lists are rebuilt every 25 steps only, in one run of 30 steps against
 two runs of 15 (it is outside at the split), and against a run, write_restart,
 read_restart and a run, and a restart file written during the run (also with fix recenter/shear, which moves atoms
-after the rebuild): the same positions and image flags to round-off, on 1 and 2 ranks
+after the rebuild, defined before the first run or after it): the same positions and image flags to round-off, on 1 and 2 ranks
 and in 3D, across y under xy shear and across z under xz shear (before the fix, the split
 runs' disk ended h_rate x dt = 0.1 off in x)."""
 import os
@@ -174,4 +174,22 @@ for np_ in (1, 2):
             f"is written; the run that writes it ends where one without does ({same:.1e}), and the run "
             f"from the file too (positions to {worst:.1e}, image flags {'equal' if images else 'differ'}; "
             f"LAMMPS alone: 1.4 off, image 0, velocity off by 10)")
+# the same with fix recenter/shear defined after a first run: it then comes after the
+# pair style's WETAGG/FLIPGUARD (made at that first run) in the order of end_of_step, and
+# moves the atoms after the guard has put them in; it puts them in again itself
+LATE = RECENTRED.replace("fix hold a recenter/shear\n", "")
+for np_ in (1, 2):
+    whole, _ = final(recentred([30], DUMP), nprocs=np_)
+    late = recentred([], "restart 15 mid.*.restart\nrun 30\n" + DUMP).replace(
+        RECENTRED, LATE + "run 0\nfix hold a recenter/shear\n")
+    first, wd = final(late, nprocs=np_)
+    second = PREAMBLE + "read_restart mid.15.restart\ncomm_modify vel yes\n" + RECENTRED + \
+        f"timestep {DT}\nrun 15\n" + DUMP
+    after, _ = final(second, nprocs=np_, workdir=wd) if first else (None, wd)
+    worst, images = miss(after, whole)
+    same, _ = miss(first, whole)
+    c.check(worst < 1e-12 and images and same < 1e-12,
+            f"recentred, fix recenter/shear defined after a first run, {np_} rank(s): the run that writes "
+            f"the file ends where one without does ({same:.1e}), and the run from the file too (positions "
+            f"to {worst:.1e}, image flags {'equal' if images else 'differ'})")
 c.finish()
