@@ -411,7 +411,7 @@ void PairHardOverlap::compute(int eflag, int vflag)
       }
       const double r = sqrt(c.rsq);
       faults.note_overlap((c.contact - r) / c.contact, atom->tag[i], atom->tag[j], x[i]);
-      const wetagg::ContactTiming timing = wetagg::contact_timing(c, dt);
+      const wetagg::ContactTiming timing = wetagg::contact_timing(c, dt, r);
       if (!add_pair(i, j, c, r, timing)) continue;
       // a pair with a ghost is seen on two ranks (or from both periodic images): each
       // sighting counts one half
@@ -547,7 +547,7 @@ bool PairHardOverlap::next_chain_round(int nlocal, double fastest)
         add_at_overlap(i, j, c, r, false);    // not brought about by this round
         continue;
       }
-      if (!add_pair(i, j, c, r, wetagg::contact_timing(c, window))) continue;
+      if (!add_pair(i, j, c, r, wetagg::contact_timing(c, window, r))) continue;
       ++added_local;
       last_step.add_collision(true, (c.contact - r) / c.contact, j < nlocal ? 1.0 : 0.5);
     }

@@ -43,8 +43,7 @@ bool ContactSolver::add(int i, int j, const double *n, double arm, double since,
   for (int k = 0; k < 3; ++k) c.n[k] = n[k];
   c.g0 = v_rel[0] * c.n[0] + v_rel[1] * c.n[1] + v_rel[2] * c.n[2];
   if (c.g0 >= 0.0) return false;
-  c.mu = mi * mj / (mi + mj);
-  c.root_mu = std::sqrt(c.mu);
+  reduced_mass(mi, mj, c.mu, c.root_mu);
   c.target = -e * c.g0;
   c.e = e;
   c.later = false;
@@ -72,8 +71,7 @@ void ContactSolver::add_candidate(int i, int j, const double *n, double arm, dou
   c.arm = arm;
   c.since = 0.0;
   for (int k = 0; k < 3; ++k) c.n[k] = n[k];
-  c.mu = mi * mj / (mi + mj);
-  c.root_mu = std::sqrt(c.mu);
+  reduced_mass(mi, mj, c.mu, c.root_mu);
   c.target = 0.0;
   c.e = e;
   c.later = false;

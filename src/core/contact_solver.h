@@ -32,6 +32,7 @@
 #define WETAGG_CORE_CONTACT_SOLVER_H
 
 #include <algorithm>
+#include <cmath>
 #include <vector>
 
 namespace wetagg {
@@ -243,6 +244,20 @@ class ContactSolver {
   void displacements(double *dx, const double *inv_mass, int nowned);
 
  private:
+  // mu = mi mj / (mi + mj) and its square root; the last pair's masses are remembered, as
+  // consecutive pairs (all of them, with one particle size) often have the same ones
+  void reduced_mass(double mi, double mj, double &mu, double &root_mu)
+  {
+    if (mi != last_mi_ || mj != last_mj_) {
+      last_mi_ = mi;
+      last_mj_ = mj;
+      last_mu_ = mi * mj / (mi + mj);
+      last_root_mu_ = std::sqrt(last_mu_);
+    }
+    mu = last_mu_;
+    root_mu = last_root_mu_;
+  }
+  double last_mi_ = -1.0, last_mj_ = -1.0, last_mu_ = 0.0, last_root_mu_ = 0.0;
   double relative_normal(int i, int j, const double *n, const double *const *v, const double *dv) const;
   double normal_velocity(const Contact &c, const double *const *v, const double *dv) const;
   static double violation(double impulse, double target, double g);

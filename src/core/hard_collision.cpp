@@ -32,19 +32,27 @@ bool fresh_contact(const PairContact &c, double dt)
 
 ContactTiming contact_timing(const PairContact &c, double dt)
 {
+  return contact_timing(c, dt, std::sqrt(c.rsq));
+}
+
+ContactTiming contact_timing(const PairContact &c, double dt, double r)
+{
   ContactTiming t{false, 0.0, {0.0, 0.0, 0.0}};
-  const double r = std::sqrt(c.rsq);
-  for (int k = 0; k < 3; ++k) t.normal[k] = c.delta[k] / r;
   // |delta - g s| = contact: a s^2 - 2 b s + (r^2 - contact^2) = 0, positive root
   const double a = c.dv[0] * c.dv[0] + c.dv[1] * c.dv[1] + c.dv[2] * c.dv[2];
   const double b = c.delta[0] * c.dv[0] + c.delta[1] * c.dv[1] + c.delta[2] * c.dv[2];
   const double q = c.rsq - c.contact * c.contact;    // < 0 while overlapping
-  if (a <= 0.0 || q >= 0.0) return t;
-  const double s = (b + std::sqrt(b * b - a * q)) / a;
-  if (!(s <= dt)) return t;
-  t.fresh = true;
-  t.since = s;
-  for (int k = 0; k < 3; ++k) t.normal[k] = (c.delta[k] - c.dv[k] * s) / c.contact;
+  if (a > 0.0 && q < 0.0) {
+    const double s = (b + std::sqrt(b * b - a * q)) / a;
+    if (s <= dt) {
+      t.fresh = true;
+      t.since = s;
+      for (int k = 0; k < 3; ++k) t.normal[k] = (c.delta[k] - c.dv[k] * s) / c.contact;
+      return t;
+    }
+  }
+  // (a NaN root is not fresh either) the normal of the current positions
+  for (int k = 0; k < 3; ++k) t.normal[k] = c.delta[k] / r;
   return t;
 }
 

@@ -37,6 +37,8 @@ struct ContactTiming {
   double normal[3];    // unit normal from j to i at contact (now, if not fresh)
 };
 ContactTiming contact_timing(const PairContact &c, double dt);
+// the same with the centre distance r = sqrt(c.rsq) already taken by the caller
+ContactTiming contact_timing(const PairContact &c, double dt, double r);
 
 // True if the pair was not yet in contact at the start of the step of length dt,
 // judged by moving it back ballistically with its pre-collision relative velocity.
