@@ -118,9 +118,11 @@ def write_files(tag, deep):
     print(json.dumps(written, indent=1, sort_keys=True))
 
 
-def expected(tag, name, col, value):
+def expected(tag, col, value):
     """What this version must report after reading the file: the written value where the
-    writer's format stores it, else None (not stored: must be 0) or 'any' (not compared)."""
+    writer's format stores it, else None (not stored: must be 0), 'near' (the written value
+    to 1e-6, then moved by the setup's round-off), 'small' (set by that setup: at most 1e-9)
+    or 'any' (set again by the setup: not compared)."""
     f = WRITERS[tag]
     if col == "c_coll[5]":
         return value if f["pair"] >= 2 else None
@@ -166,7 +168,7 @@ def check_reading(c, tag, np_):
         first, last = rows[0], rows[-1]
         misses = []
         for col in rcols:
-            want = expected(tag, name, col, written[name].get(col))
+            want = expected(tag, col, written[name].get(col))
             got = first[col]
             if want == "any":
                 continue
