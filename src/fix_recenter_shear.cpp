@@ -29,8 +29,8 @@
 #include "error.h"
 #include "fix_flip_guard.h"
 #include "group.h"
-#include "modify.h"
 #include "lees_edwards.h"
+#include "modify.h"
 #include "update.h"
 #include "wetagg_output.h"
 
@@ -73,13 +73,9 @@ void FixRecenterShear::init()
   // of a step that writes a restart file; made at the pair style's first run, it comes
   // before this fix if this fix was defined after that run, and then this fix asks it again
   // after its own move (see end_of_step)
-  guard_before = nullptr;
   const int guard = modify->find_fix("WETAGG_FLIPGUARD");
-  for (int f = 0; guard >= 0 && f < modify->nfix; ++f)
-    if (modify->fix[f] == this) {
-      if (guard < f) guard_before = dynamic_cast<FixFlipGuard *>(modify->fix[guard]);
-      break;
-    }
+  guard_before = guard >= 0 && guard < modify->find_fix(id) ? dynamic_cast<FixFlipGuard *>(modify->fix[guard])
+                                                            : nullptr;
   // a dynamic group is only filled at setup: recenter() checks it then
   if (!group->dynamic[igroup] && group->count(igroup) == 0)
     error->all(FLERR, "Fix {} group {} is empty", style, group->names[igroup]);
